@@ -55,10 +55,6 @@ NOT_RESULTS = {
 # Today's known violations on this branch, "rule: place" -> owner.  Each owner's branch removes
 # its entries; the lead deletes them here at merge.  Never add an entry to silence new code.
 ALLOWED = {
-    # the one remaining physics→io import: ride_sweep rebuilds a named model and needs load_model
-    # out of io/ (library/ or model/) — owner arch-model, next session
-    "physics imports io: vibrolab/vehicle/sweep.py -> vibrolab.io.model_file.load_model": "arch-model",
-    "physics imports io: vibrolab/vehicle/sweep.py -> vibrolab.io.model_file.spec_from_system": "arch-model",
     "result no plot: vibrolab/monitoring/faults.py::BearingFrequencies": "arch-report",
     "result no plot: vibrolab/monitoring/faults.py::FaultFrequencies": "arch-report",
     "result no plot: vibrolab/monitoring/severity.py::Severity": "arch-report",

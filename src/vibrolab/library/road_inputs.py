@@ -3,7 +3,7 @@
 The vehicle library's contract (``docs/conventions.md``, "Vehicle ride"): each base input
 ``road_<pos>`` has a position (x, y) under the vehicle, used for wheelbase delays and
 left/right track coherence.  When an override moves a body point, the road input under it
-moves too; this is applied after overrides by ``vibrolab.io.model_file.apply_overrides``
+moves too; this is applied after overrides by ``vibrolab.model.loading.apply_overrides``
 and :func:`vibrolab.library.load`.
 """
 

@@ -15,7 +15,7 @@ Fast path: element stiffness/damping and dof masses enter M, C, K linearly (K = 
 elements' vectors, and the FRFs of all points are solved together as one batched
 ``numpy.linalg.solve`` over (point, frequency) on a common log-spaced grid.  Any other
 parameter (geometry, a library factory parameter) rebuilds the model through
-:func:`vibrolab.io.model_file.load_model`.  ``method="reference"`` evaluates every point
+:func:`vibrolab.model.loading.load_model`.  ``method="reference"`` evaluates every point
 with :func:`~vibrolab.vehicle.ride.ride_random` (the FRFs of ``analysis.frequency``); the
 two are tested against each other.
 """
@@ -212,7 +212,8 @@ def _quad(y, St):
 
 
 def _load(model, overrides):
-    from ..io.model_file import load_model, spec_from_system
+    from ..model.loading import load_model
+    from ..model.spec_export import spec_from_system
 
     if callable(model):
         return model(overrides)
