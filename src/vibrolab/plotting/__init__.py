@@ -31,6 +31,8 @@ _FUNCTIONS = {
     "plot_decay_fit": "sdof",
     "plot_half_power": "sdof",
     "sdof_figure": "sdof",
+    "plot_unbalance_response": "sdof",
+    "plot_base_motion_response": "sdof",
     "plot_road": "ride",
     "plot_ride": "ride",
     "plot_response_psd": "ride",

@@ -53,6 +53,47 @@ def plot_sdof_response(response, *, ax=None, label="x(t)"):
     return ax.figure
 
 
+def _steady_time(angular_frequency: float, periods: float, n: int = 400) -> np.ndarray:
+    """``periods`` periods of Ω (1 s when Ω = 0, the static case)."""
+    span = periods * 2.0 * math.pi / angular_frequency if angular_frequency > 0 else 1.0
+    return np.linspace(0.0, span, n)
+
+
+def _steady_waves(ax, t, waves, title, **style):
+    """Draw (label, amplitude m, angular frequency, phase lag) waves A sin(Ωt − φ) in mm."""
+    for label, amplitude, w, lag in waves:
+        ax.plot(t, 1e3 * amplitude * np.sin(w * t - lag), label=label, **style)
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("displacement (mm)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    return ax.figure
+
+
+def plot_unbalance_response(result, *, ax=None, periods: float = 2.0, **style):
+    """Steady-state displacement x = X sin(Ωt − φ) of a rotating-unbalance response
+    (:class:`~vibrolab.sdof.UnbalanceResponse`, Rao §3.7) over ``periods`` periods.  Returns the Figure."""
+    ax = _new_axes(ax)
+    w = result.speed
+    return _steady_waves(ax, _steady_time(w, periods), [("x(t)", result.amplitude, w, result.phase)],
+                         f"unbalance response at {w / (2 * math.pi):.4g} Hz", **style)
+
+
+def plot_base_motion_response(result, *, ax=None, periods: float = 2.0, **style):
+    """Base y = Y sin Ωt, absolute x = X sin(Ωt − φx) and relative z = Z sin(Ωt − φz) of a
+    base-motion response (:class:`~vibrolab.sdof.BaseMotionResponse`, Rao §3.6) over
+    ``periods`` periods.  Returns the Figure."""
+    ax = _new_axes(ax)
+    w = result.frequency
+    waves = [("base y(t)", result.base_amplitude, w, 0.0),
+             ("absolute x(t)", result.absolute_amplitude, w, result.absolute_phase),
+             ("relative z(t)", result.relative_amplitude, w, result.relative_phase)]
+    return _steady_waves(ax, _steady_time(w, periods), waves, f"base motion at {w / (2 * math.pi):.4g} Hz",
+                         **style)
+
+
 def plot_time_response(response, ax=None, *, label="x(t)"):
     """Deprecated name (it clashed with :func:`vibrolab.plotting.time.plot_time_response`):
     use :func:`plot_sdof_response`.  Returns the Axes, as it always did."""
