@@ -23,25 +23,16 @@ def _echo_warnings(caught) -> None:
 
 def _gear_spec(text: str, i: int):
     from ..exceptions import ModelError
+    from ..grammars._tokens import key_values
 
-    out = {"name": f"gear{i + 1}"}
-    for part in text.split(","):
-        if not part.strip():
-            continue
-        if "=" not in part:
-            raise ModelError(f"--gear: expected key=value (teeth=35), got {part.strip()!r}")
-        k, v = (s.strip() for s in part.split("=", 1))
-        if k == "teeth":
-            try:
-                out["teeth"] = int(v)
-            except ValueError:
-                raise ModelError(f"--gear: teeth must be an integer, got {v!r}") from None
-        elif k == "name":
-            out["name"] = v
-        else:
-            raise ModelError(f"--gear: unknown key {k!r} (use teeth=, name=)")
-    if "teeth" not in out:
+    items = key_values(text, where="--gear", allowed=("teeth", "name"), error=ModelError)
+    out = {"name": items.get("name", f"gear{i + 1}")}
+    if "teeth" not in items:
         raise ModelError(f"--gear {text!r}: teeth= is missing")
+    try:
+        out["teeth"] = int(items["teeth"])
+    except ValueError:
+        raise ModelError(f"--gear: teeth must be an integer, got {items['teeth']!r}") from None
     return out
 
 

@@ -17,7 +17,7 @@ from datetime import datetime, timezone
 from sqlalchemy import and_, func, select
 
 from . import schema as S
-from .store import HistoryError, Store
+from .store import Closing, HistoryError, Store
 
 __all__ = ["History", "urgency"]
 
@@ -32,7 +32,7 @@ def urgency(row: dict) -> tuple:
             0 if row.get("verdict") == "fault" else 1, soon, row.get("machine", ""), row.get("point", ""))
 
 
-class History:
+class History(Closing):
     """A history store opened by URL (``None``: ``vibrolab-history.db`` in the working folder)."""
 
     def __init__(self, url=None, *, create: bool = False):
@@ -44,12 +44,6 @@ class History:
 
     def close(self) -> None:
         self.store.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     # -- writing -----------------------------------------------------------------------------------
     def add_machine(self, path) -> dict:

@@ -53,7 +53,17 @@ def _display(url: str) -> str:
         return url.split("@")[-1]
 
 
-class Store:
+class Closing:
+    """Context-manager protocol for an object with ``close()`` (``with Store(...) as s:``)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class Store(Closing):
     """A history store (SQLAlchemy engine + the tables of :mod:`.schema`)."""
 
     def __init__(self, url=None, *, create: bool = False):
@@ -91,12 +101,6 @@ class Store:
 
     def close(self) -> None:
         self.engine.dispose()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     # -- machines and points -----------------------------------------------------------------
     def add_machine(self, path) -> dict:

@@ -137,18 +137,19 @@ class Model:
     # ------------------------------------------------------------------ dofs
     def add_mass(self, name: str, mass) -> str:
         """A translating point mass (kg); its dof is labelled ``name``."""
-        self._new_name(name, "mass")
-        m = _check_positive(mass, self._ctx(f"dof {name!r}: mass"))
-        self._add_dof(_Dof(name, "translation", m))
-        self.parameters[f"{name}.mass"] = m
-        return name
+        return self._add_lumped(name, mass, "mass", "translation")
 
     def add_inertia(self, name: str, inertia) -> str:
         """A rotating inertia (kg·m²), e.g. a disc on a shaft; dof ``name`` in radians."""
-        self._new_name(name, "inertia")
-        j = _check_positive(inertia, self._ctx(f"dof {name!r}: inertia"))
-        self._add_dof(_Dof(name, "rotation", j))
-        self.parameters[f"{name}.inertia"] = j
+        return self._add_lumped(name, inertia, "inertia", "rotation")
+
+    def _add_lumped(self, name: str, value, what: str, kind: str) -> str:
+        """One dof of ``kind`` with a positive lumped ``what`` (mass or inertia), recorded as the
+        parameter ``<name>.<what>``."""
+        self._new_name(name, what)
+        v = _check_positive(value, self._ctx(f"dof {name!r}: {what}"))
+        self._add_dof(_Dof(name, kind, v))
+        self.parameters[f"{name}.{what}"] = v
         return name
 
     def add_dof(self, label: str, *, kind: str = "translation", inertia=0.0) -> str:

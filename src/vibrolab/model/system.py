@@ -55,6 +55,15 @@ def _is_sparse(a) -> bool:
     return hasattr(a, "tocsr") and not isinstance(a, np.ndarray)
 
 
+def _index_of(labels, label: str, what: str, where: str, valid) -> int:
+    """Index of ``label`` in ``labels``; else a ModelError naming ``what`` and the valid labels."""
+    try:
+        return labels.index(label)
+    except ValueError:
+        prefix = f"{where}: " if where else ""
+        raise ModelError(f"{prefix}unknown {what} {label!r}; this model has {valid}") from None
+
+
 @dataclass(frozen=True)
 class System:
     """A linear lumped system.  Frozen: use :meth:`replace` to make a changed copy.
@@ -208,18 +217,11 @@ class System:
 
     def dof_index(self, label: str, *, where: str = "") -> int:
         """Index of a dof label, with an error listing the valid labels."""
-        try:
-            return self.dofs.index(label)
-        except ValueError:
-            prefix = f"{where}: " if where else ""
-            raise ModelError(f"{prefix}unknown dof {label!r}; this model has {list(self.dofs)}") from None
+        return _index_of(self.dofs, label, "dof", where, list(self.dofs))
 
     def base_index(self, label: str, *, where: str = "") -> int:
-        try:
-            return self.bases.index(label)
-        except ValueError:
-            prefix = f"{where}: " if where else ""
-            raise ModelError(f"{prefix}unknown base input {label!r}; this model has {list(self.bases) or 'none'}") from None
+        """Index of a base-input label, with an error listing the valid labels."""
+        return _index_of(self.bases, label, "base input", where, list(self.bases) or "none")
 
     def element(self, name: str, kind: str | None = None) -> Element:
         """The element called ``name`` (a spring and a damper may share one name: pass

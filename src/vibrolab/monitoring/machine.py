@@ -46,6 +46,7 @@ from pathlib import Path
 
 from ..exceptions import ModelError, ParameterError, UnitError
 from ..units import parse_quantity
+from ..validation import require_int
 
 __all__ = [
     "Bearing",
@@ -145,8 +146,7 @@ class Gear:
     meshes_with: str | None = None
 
     def __post_init__(self):
-        if isinstance(self.teeth, bool) or not isinstance(self.teeth, int) or self.teeth < 1:
-            raise ParameterError(f"gear '{self.name}': teeth must be a positive integer, got {self.teeth!r}")
+        object.__setattr__(self, "teeth", require_int(self.teeth, "teeth", minimum=1, where=f"gear '{self.name}'"))
 
 
 @dataclass(frozen=True)
@@ -179,8 +179,7 @@ class Fan:
     shaft: str | None = None
 
     def __post_init__(self):
-        if isinstance(self.blades, bool) or not isinstance(self.blades, int) or self.blades < 1:
-            raise ParameterError(f"fan '{self.name}': blades must be a positive integer, got {self.blades!r}")
+        object.__setattr__(self, "blades", require_int(self.blades, "blades", minimum=1, where=f"fan '{self.name}'"))
 
 
 @dataclass(frozen=True)
