@@ -398,13 +398,20 @@ def frequency_response(
     omega = 2.0 * np.pi * f
     path, data = _plan(system) if method == "auto" else _forced_plan(system, method)
     path, values = _solve(system, path, data, method == "auto", B0, B1, R, omega)
-    # feedthrough of base motion into element deformations: δ = g·Q + h·U
+    return _response(system, f, values, inputs, outputs, quantity, path, base_idx, H, in_units, out_units)
+
+
+def _response(system, f, values, inputs, outputs, quantity, method, base_idx, H, in_units, out_units):
+    """The FrequencyResponse of receptances ``values`` (n_out, n_in, n_f) solved at ``f`` (Hz):
+    adds the feedthrough of base motion into element deformations (δ = g·Q + h·U), converts to
+    ``quantity`` (× (iω)^p: p = 1 mobility, 2 accelerance; Ewins, *Modal Testing*, 2nd ed., §2.7)
+    and labels the units.  Shared by :func:`frequency_response` and the truncated modal FRF."""
     for j, b in enumerate(base_idx):
         if b >= 0 and np.any(H[:, b]):
             values[:, j, :] += H[:, b][:, None]
     power = QUANTITIES[quantity]
     if power:
-        values = values * (1j * omega)[None, None, :] ** power
+        values = values * (1j * (2.0 * np.pi * f))[None, None, :] ** power
     units = [[_unit(ou, iu, power) for iu in in_units] for ou in out_units]
     flat = {u for row in units for u in row}
     return FrequencyResponse(
@@ -414,7 +421,7 @@ def frequency_response(
         outputs=outputs,
         quantity=quantity,
         units=flat.pop() if len(flat) == 1 else units,
-        method=path,
+        method=method,
         model_name=system.name,
     )
 

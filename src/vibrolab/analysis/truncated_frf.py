@@ -23,7 +23,7 @@ import numpy as np
 from ..exceptions import ModelError, ParameterError
 from ..validation import require_int
 from .eigen import real_modes
-from .frequency import QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs, _unit
+from .frequency import QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs, _response
 
 
 def _static_solve(K, B):
@@ -83,18 +83,7 @@ def truncated_frequency_response(system, frequency_hz, *, n_modes, inputs=None, 
         values = values + G0[:, :, None]
         if G1 is not None:
             values = values + 1j * omega[None, None, :] * G1[:, :, None]
-    for j, b in enumerate(base_idx):  # feedthrough of base motion into element deformations
-        if b >= 0 and np.any(H[:, b]):
-            values[:, j, :] += H[:, b][:, None]
-    power = QUANTITIES[quantity]
-    if power:
-        values = values * (1j * omega)[None, None, :] ** power
-    units = [[_unit(ou, iu, power) for iu in in_units] for ou in out_units]
-    flat = {u for row in units for u in row}
-    return FrequencyResponse(frequency_hz=f, values=values, inputs=inputs, outputs=outputs, quantity=quantity,
-                             units=flat.pop() if len(flat) == 1 else units,
-                             method=f"modal-truncated-{n_modes}" + ("+static" if static_correction else ""),
-                             model_name=system.name)
-
+    method = f"modal-truncated-{n_modes}" + ("+static" if static_correction else "")
+    return _response(system, f, values, inputs, outputs, quantity, method, base_idx, H, in_units, out_units)
 
 __all__ = ["truncated_frequency_response"]

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..exceptions import SignalError, VibrolabWarning
+from ..signal._input import band_mask
 from ..signal.windows import exponential_decay_rate, get_window, parse_window
 
 __all__ = ["FRFEstimate", "FRFEstimator", "estimate_frf", "FRF_TYPES"]
@@ -71,11 +72,7 @@ class FRFEstimate:
     def band(self, fmin=None, fmax=None) -> "FRFEstimate":
         """The estimate restricted to fmin ≤ f ≤ fmax (Hz)."""
         f = self.frequency_hz
-        sel = np.ones(f.shape, bool)
-        if fmin is not None:
-            sel &= f >= fmin
-        if fmax is not None:
-            sel &= f <= fmax
+        sel = band_mask(f, fmin, fmax)
         if sel.sum() < 4:
             raise SignalError(f"FRF band {fmin}–{fmax} Hz holds {int(sel.sum())} lines; need at least 4")
         from dataclasses import replace

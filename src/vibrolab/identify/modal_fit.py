@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..exceptions import SignalError
+from ..signal._input import band_mask
 
 __all__ = ["ModalFit", "frf_input", "lsfd", "poles_from", "modal_from_poles"]
 
@@ -61,11 +62,7 @@ def frf_input(frf, frequency_hz=None, *, frf_type=None, fmin=None, fmax=None):
     frf_type = frf_type or "receptance"
     if frf_type not in FRF_POWER:
         raise SignalError(f"frf_type must be one of {', '.join(FRF_POWER)}, got {frf_type!r}")
-    sel = f > 0
-    if fmin is not None:
-        sel &= f >= fmin
-    if fmax is not None:
-        sel &= f <= fmax
+    sel = (f > 0) & band_mask(f, fmin, fmax)
     if sel.sum() < 6:
         raise SignalError(f"FRF identification: only {int(sel.sum())} lines in {fmin}–{fmax} Hz; need at least 6")
     if not np.any(np.abs(H[:, sel]) > 0):

@@ -24,6 +24,14 @@ def _panels(ax, n, nrows, ncols, figsize):
     return axes[0].figure, axes + [None] * (n - len(axes))
 
 
+def _label_log_panel(ax, xlabel, ylabel, *, fontsize=None):
+    """Axis labels, legend and the log-axis grid of one panel."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=fontsize)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def plot_harvester(h, frequency, load, base_acceleration=1.0, *, ax=None):
     """Power against load resistance at ``frequency`` (rad/s), and against frequency at ``load``."""
     fig, (a1, a2) = _panels(ax, 2, 1, 2, (10, 3.8))
@@ -31,11 +39,8 @@ def plot_harvester(h, frequency, load, base_acceleration=1.0, *, ax=None):
     R = np.geomspace(R_opt / 1e3, R_opt * 1e3, 400)
     a1.loglog(R, h.power(frequency, R, base_acceleration) * 1e3)
     a1.axvline(R_opt, color="C3", ls="--", lw=1, label=f"R_opt = {R_opt:.3g} Ω")
-    a1.set_xlabel("load resistance (Ω)")
-    a1.set_ylabel("power (mW)")
     a1.set_title(f"at {frequency / (2 * math.pi):.3g} Hz")
-    a1.legend()
-    a1.grid(True, which="both", alpha=0.3)
+    _label_log_panel(a1, "load resistance (Ω)", "power (mW)")
     if a2 is None:
         return fig
     w = np.linspace(0.5, 1.5, 600) * h.short_circuit_frequency
@@ -44,10 +49,7 @@ def plot_harvester(h, frequency, load, base_acceleration=1.0, *, ax=None):
     for wr, lab, ha in ((h.short_circuit_frequency, "f_sc ", "right"), (h.open_circuit_frequency, " f_oc", "left")):
         a2.axvline(wr / (2 * math.pi), color="0.5", ls=":", lw=1)
         a2.text(wr / (2 * math.pi), a2.get_ylim()[1], lab, ha=ha, va="bottom", fontsize=8)
-    a2.set_xlabel("frequency (Hz)")
-    a2.set_ylabel("power (mW)")
-    a2.legend(fontsize=8)
-    a2.grid(True, which="both", alpha=0.3)
+    _label_log_panel(a2, "frequency (Hz)", "power (mW)", fontsize=8)
     return fig
 
 
@@ -61,20 +63,14 @@ def plot_conveyor(c, *, ax=None):
     X = c.force_amplitude / (c.mass * (c.speed / r) ** 2) * magnification_factor(r, c.damping_ratio)
     a1.semilogy(r, X * 1e3)
     a1.plot([c.frequency_ratio], [c.amplitude * 1e3], "o", color="C3", label="operating point")
-    a1.set_xlabel("operating ratio Ω/ω_n (same exciter speed)")
-    a1.set_ylabel("trough amplitude (mm)")
-    a1.legend()
-    a1.grid(True, which="both", alpha=0.3)
+    _label_log_panel(a1, "operating ratio Ω/ω_n (same exciter speed)", "trough amplitude (mm)")
     if a2 is None:
         return fig
     a2.semilogy(r, floor_force_curve(c, r))
     a2.axhline(c.force_amplitude, color="0.5", ls="--", lw=1, label="exciter force F0")
     a2.axvline(math.sqrt(2), color="0.5", ls=":", lw=1, label="r = √2")
     a2.plot([c.frequency_ratio], [c.floor_force_amplitude], "o", color="C3")
-    a2.set_xlabel("operating ratio Ω/ω_n")
-    a2.set_ylabel("floor force amplitude (N)")
-    a2.legend(fontsize=8)
-    a2.grid(True, which="both", alpha=0.3)
+    _label_log_panel(a2, "operating ratio Ω/ω_n", "floor force amplitude (N)", fontsize=8)
     return fig
 
 

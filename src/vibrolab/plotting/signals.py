@@ -106,12 +106,9 @@ def plot_frf(est, ax=None, *, model=None, output: int = 0, fmin=None, fmax=None)
 
     With ``ax`` given, only the magnitude is drawn there."""
     f, H, coh = _measured(est)
-    sel = np.ones(f.shape, bool)
-    if fmin is not None:
-        sel &= f >= fmin
-    if fmax is not None:
-        sel &= f <= fmax
-    sel &= f > 0
+    from ..signal._input import band_mask
+
+    sel = band_mask(f, fmin, fmax) & (f > 0)
     if ax is None:
         import matplotlib.pyplot as plt
 

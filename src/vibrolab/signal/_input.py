@@ -69,3 +69,14 @@ def as_1d(x, fs=None, *, what: str = "signal", channel=None):
             raise SignalError(f"{what}: {data.shape[0]} channels; choose one")
         return data[int(channel)], fs, ch[int(channel)], un[int(channel)]
     return data[0], fs, ch[0], un[0]
+
+
+def band_mask(frequency_hz, fmin=None, fmax=None) -> np.ndarray:
+    """Boolean mask of the lines with fmin ≤ f ≤ fmax (Hz); an open end where a bound is None."""
+    f = np.asarray(frequency_hz)
+    sel = np.ones(f.shape, bool)
+    if fmin is not None:
+        sel &= f >= fmin
+    if fmax is not None:
+        sel &= f <= fmax
+    return sel

@@ -56,20 +56,22 @@ def crest_factor(x, *, remove_mean: bool = True, axis=-1):
     return peak(x, remove_mean=remove_mean, axis=axis) / rms(x, remove_mean=remove_mean, axis=axis)
 
 
-def kurtosis(x):
+def _standardized_moment(x, order: int, name: str):
+    """E[(x − μ)^p] / σ^p along the last axis (population moments; Bendat & Piersol, *Random
+    Data*, 4th ed., §3.2.4): p = 3 the skewness, p = 4 the kurtosis (3 for a Gaussian)."""
     x = np.asarray(x, dtype=float)
-    require_variance(x, "kurtosis")
+    require_variance(x, name)
     d = _prep(x)
     m2 = np.mean(d**2, axis=-1)
-    return np.mean(d**4, axis=-1) / m2**2
+    return np.mean(d**order, axis=-1) / m2 ** (order / 2)
+
+
+def kurtosis(x):
+    return _standardized_moment(x, 4, "kurtosis")
 
 
 def skewness(x):
-    x = np.asarray(x, dtype=float)
-    require_variance(x, "skewness")
-    d = _prep(x)
-    m2 = np.mean(d**2, axis=-1)
-    return np.mean(d**3, axis=-1) / m2**1.5
+    return _standardized_moment(x, 3, "skewness")
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import SignalError
-from ._input import as_1d, as_channels
+from ._input import as_1d, as_channels, band_mask
 from .windows import get_window, parse_window
 
 __all__ = ["PSD", "Spectrogram", "psd", "spectrogram"]
@@ -42,12 +42,7 @@ class PSD:
 
     def mean_square(self, fmin: float | None = None, fmax: float | None = None) -> np.ndarray:
         """Mean square per channel in [fmin, fmax] (∫ G df for density scaling)."""
-        f = self.frequency_hz
-        sel = np.ones(f.shape, bool)
-        if fmin is not None:
-            sel &= f >= fmin
-        if fmax is not None:
-            sel &= f <= fmax
+        sel = band_mask(self.frequency_hz, fmin, fmax)
         if self.scaling == "density":
             return self.psd[:, sel].sum(axis=1) * self.resolution_hz
         raise SignalError("mean_square needs density scaling (spectrum scaling is per line, window dependent)")
