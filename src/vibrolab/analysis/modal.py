@@ -252,8 +252,38 @@ def modal_analysis(system, *, n_modes: int | None = None, method: str = "auto") 
     """
     if method not in METHODS:
         raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
-    n = system.n_dof
     notes = []
+    n_modes = _modes_wanted(system, n_modes, notes)
+    if not is_symmetric(system.stiffness_matrix) and is_symmetric(system.mass_matrix):  # circulatory: issue 14, defect 4
+        from .circulatory import circulatory_modal_analysis
+
+        return circulatory_modal_analysis(system, n_modes, notes, result_type=ModalResult, complex_modes=complex_modes,
+                                          influence_vectors=influence_vectors)
+    w2, phi, used, peak = real_modes(system, n_modes, "auto" if method == "state-space" else method, return_peak=True)
+    thr, rigid = _rigid_modes(system, w2)
+    w2 = np.where(rigid, 0.0, w2)
+    omega = np.sqrt(w2)
+    n_rigid = int(rigid.sum())
+    M = operator(system.mass_matrix)
+    common = _real_mode_fields(system, phi, w2, peak, M, omega, n_rigid, notes)
+    d, proportional = modal_damping(system, phi, M=M)
+    if proportional and method != "state-space":
+        zeta = _proportional_damping_ratios(system, d, omega, rigid)
+        return ModalResult(natural_frequencies=omega, damping_ratios=zeta, method=used, **common)
+    lam, wn, zeta_c, psi = complex_modes(system, n_modes)
+    if n_modes is not None:
+        lam, wn, zeta_c, psi = lam[:n_modes], wn[:n_modes], zeta_c[:n_modes], psi[:, :n_modes]
+    small = (wn <= np.sqrt(thr)) & (n_rigid > 0)  # a restrained model has no zero mode (issue #15)
+    wn = np.where(small, 0.0, wn)
+    zeta_c = np.where(small, np.nan, zeta_c)
+    return ModalResult(natural_frequencies=wn, damping_ratios=zeta_c, method="state-space", is_complex=True,
+                       eigenvalues=lam, complex_mode_shapes=psi, damped_natural_frequencies=np.abs(lam.imag), **common)
+
+
+def _modes_wanted(system, n_modes, notes):
+    """``n_modes`` checked (a positive integer, at most the dof count, with a note when cut);
+    None keeps every mode up to MAX_ALL_MODES dofs."""
+    n = system.n_dof
     if n_modes is not None:
         try:
             n_modes = int(n_modes)
@@ -263,18 +293,18 @@ def modal_analysis(system, *, n_modes: int | None = None, method: str = "auto") 
             raise ParameterError(f"n_modes must be a positive integer, got {n_modes}")
         if n_modes > n:  # issue 14, defect 8: say so rather than return fewer without a word
             notes.append(f"{n_modes} modes asked for; the model has {n} dofs, so {n} modes")
-        n_modes = min(n_modes, n)
-    elif n > MAX_ALL_MODES:
+        return min(n_modes, n)
+    if n > MAX_ALL_MODES:
         raise ParameterError(
             f"model {system.name!r} has {n} dofs: all modes would need an {n}×{n} dense shape matrix; "
             "pass n_modes (the lowest modes by ARPACK)"
         )
-    if not is_symmetric(system.stiffness_matrix) and is_symmetric(system.mass_matrix):  # circulatory: issue 14, defect 4
-        from .circulatory import circulatory_modal_analysis
+    return None
 
-        return circulatory_modal_analysis(system, n_modes, notes, result_type=ModalResult, complex_modes=complex_modes,
-                                          influence_vectors=influence_vectors)
-    w2, phi, used, peak = real_modes(system, n_modes, "auto" if method == "state-space" else method, return_peak=True)
+
+def _rigid_modes(system, w2):
+    """(threshold on ω², mask of the rigid-body modes); refuses a K that is not positive
+    semi-definite and warns (VibrolabWarning) when rigid-body modes exist."""
     thr = _rigid_threshold(system, w2)
     rigid = w2 <= thr
     if rigid.any():  # tiny but genuine (a 1e12 stiffness contrast), or truly unrestrained?
@@ -286,80 +316,40 @@ def modal_analysis(system, *, n_modes: int | None = None, method: str = "auto") 
             f"model {system.name!r}: stiffness matrix is not positive semi-definite "
             f"(eigenvalue ω² = {w2.min():.4g} (rad/s)²)"
         )
-    w2 = np.where(rigid, 0.0, w2)
-    omega = np.sqrt(w2)
     n_rigid = int(rigid.sum())
     if n_rigid:
         warnings.warn(
             f"model {system.name!r}: {n_rigid} rigid-body mode(s) at zero frequency "
             "(the model is not fully restrained by stiffness to ground or to a base)",
             VibrolabWarning,
-            stacklevel=2,
+            stacklevel=3,
         )
-    # modal quantities of the real modes (display normalisation)
-    M = operator(system.mass_matrix)
+    return thr, rigid
+
+
+def _real_mode_fields(system, phi, w2, peak, M, omega, n_rigid, notes) -> dict:
+    """The ModalResult fields that come from the real (undamped) modes, shared by the
+    proportional and the complex-mode results."""
     # display shapes ψ = φ / max|φ| (the largest component is already positive); with
     # φᵀMφ = 1 and φᵀKφ = ω² (mass normalisation), ψᵀMψ = 1/max|φ|² and ψᵀKψ = ω²/max|φ|²
     peak = np.where(peak == 0, 1.0, peak)
-    modal_masses = 1.0 / peak**2
-    modal_stiffnesses = w2 / peak**2
     iota, labels = influence_vectors(system)
     L = phi.T @ np.asarray(M @ iota)  # φᵀ M ι with φᵀ M φ = 1 → Γ = L, m* = L²
-    gamma = L
-    m_eff = L**2
+    return dict(dofs=system.dofs, mode_shapes=phi, modal_stiffnesses=w2 / peak**2, modal_masses=1.0 / peak**2,
+                participation_factors=L, effective_modal_masses=L**2, excitation_directions=labels,
+                n_rigid_body_modes=n_rigid, dof_kinds=system.dof_kinds, undamped_natural_frequencies=omega,
+                model_name=system.name, meta={"notes": tuple(notes)})
 
-    d, proportional = modal_damping(system, phi, M=M)
-    force_complex = method == "state-space"
-    if proportional and not force_complex:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            zeta = np.where(rigid, np.nan, d / (2.0 * np.where(rigid, 1.0, omega)))
-        if system.modal_damping_ratios is not None and not _discrete_dampers(system):
-            r = np.asarray(system.modal_damping_ratios)
-            zeta = np.where(rigid, np.nan, r[: len(zeta)] if len(r) >= len(zeta) else zeta)
-        return ModalResult(
-            dofs=system.dofs,
-            natural_frequencies=omega,
-            damping_ratios=zeta,
-            mode_shapes=phi,
-            modal_stiffnesses=modal_stiffnesses,
-            modal_masses=modal_masses,
-            participation_factors=gamma,
-            effective_modal_masses=m_eff,
-            excitation_directions=labels,
-            n_rigid_body_modes=n_rigid,
-            method=used,
-            dof_kinds=system.dof_kinds,
-            undamped_natural_frequencies=omega,
-            model_name=system.name,
-            meta={"notes": tuple(notes)},
-        )
-    lam, wn, zeta_c, psi = complex_modes(system, n_modes)
-    if n_modes is not None:
-        lam, wn, zeta_c, psi = lam[:n_modes], wn[:n_modes], zeta_c[:n_modes], psi[:, :n_modes]
-    small = (wn <= np.sqrt(thr)) & (n_rigid > 0)  # a restrained model has no zero mode (issue #15)
-    wn = np.where(small, 0.0, wn)
-    zeta_c = np.where(small, np.nan, zeta_c)
-    return ModalResult(
-        dofs=system.dofs,
-        natural_frequencies=wn,
-        damping_ratios=zeta_c,
-        mode_shapes=phi,
-        modal_stiffnesses=modal_stiffnesses,
-        modal_masses=modal_masses,
-        participation_factors=gamma,
-        effective_modal_masses=m_eff,
-        excitation_directions=labels,
-        n_rigid_body_modes=n_rigid,
-        method="state-space",
-        dof_kinds=system.dof_kinds,
-        undamped_natural_frequencies=omega,
-        is_complex=True,
-        eigenvalues=lam,
-        complex_mode_shapes=psi,
-        damped_natural_frequencies=np.abs(lam.imag),
-        model_name=system.name,
-        meta={"notes": tuple(notes)},
-    )
+
+def _proportional_damping_ratios(system, d, omega, rigid):
+    """ζ_r = d_r / (2ω_r) from the diagonal modal damping d (NaN for rigid modes), or the
+    model's own modal damping ratios where it has them and no discrete dampers."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = np.where(rigid, np.nan, d / (2.0 * np.where(rigid, 1.0, omega)))
+    if system.modal_damping_ratios is not None and not _discrete_dampers(system):
+        r = np.asarray(system.modal_damping_ratios)
+        zeta = np.where(rigid, np.nan, r[: len(zeta)] if len(r) >= len(zeta) else zeta)
+    return zeta
 
 
 def _discrete_dampers(system):

@@ -38,8 +38,29 @@ def state_matrix(M, C, K) -> np.ndarray:
     return A
 
 
+class EigenvalueQuantities:
+    """ω_n, ζ and the log decrement of complex eigenvalues λ = −ζω_n ± iω_n√(1−ζ²) (Inman,
+    *Engineering Vibration*, 4th ed., §4.9; API 684 for the log dec), for any class with an
+    ``eigenvalues`` array (the state-space modes here, the rotor's modes at a speed)."""
+
+    @property
+    def natural_frequencies(self) -> np.ndarray:
+        """ω_n = |λ| (rad/s)."""
+        return np.abs(self.eigenvalues)
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """ζ = −Re λ / |λ| (negative for an unstable mode)."""
+        return -self.eigenvalues.real / np.abs(self.eigenvalues)
+
+    @property
+    def logarithmic_decrements(self) -> np.ndarray:
+        """δ = −2π Re λ / Im λ = 2πζ/√(1−ζ²) (API 684's log dec)."""
+        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag
+
+
 @dataclass(frozen=True)
-class StateSpaceModes:
+class StateSpaceModes(EigenvalueQuantities):
     """Oscillatory modes (Im λ > 0) sorted by natural frequency |λ|, and the real (overdamped) roots.
 
     ``eigenvalues`` (n,) complex, rad/s; ``right`` (n_dof, n) the displacement part of each right
@@ -54,24 +75,9 @@ class StateSpaceModes:
     stable: bool
 
     @property
-    def natural_frequencies(self) -> np.ndarray:
-        """ω_n = |λ| (rad/s)."""
-        return np.abs(self.eigenvalues)
-
-    @property
     def damped_frequencies(self) -> np.ndarray:
         """ω_d = Im λ (rad/s)."""
         return self.eigenvalues.imag
-
-    @property
-    def damping_ratios(self) -> np.ndarray:
-        """ζ = −Re λ / |λ| (negative for an unstable mode)."""
-        return -self.eigenvalues.real / np.abs(self.eigenvalues)
-
-    @property
-    def logarithmic_decrements(self) -> np.ndarray:
-        """δ = −2π Re λ / Im λ = 2πζ/√(1−ζ²) (API 684's log dec)."""
-        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag
 
 
 def _normalise(V):

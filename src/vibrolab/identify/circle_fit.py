@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import SignalError
-from .modal_fit import FRF_POWER, ModalFit, frf_input, modal_from_poles, poles_from
+from .modal_fit import FRF_POWER, ModalFit, SinglePeakFitter, frf_input, modal_from_poles, poles_from
 
 __all__ = ["CircleFit", "circle_fit"]
 
@@ -79,16 +79,11 @@ def _circle_resonance(w, y):
     return centre, radius, ang, wr, ang_r, zetas
 
 
-class CircleFit:
-    """Circle fit near ``frequency_hz`` (or the largest peak); see module doc."""
+class CircleFit(SinglePeakFitter):
+    """Circle fit near ``frequency_hz`` (or the largest peak); see module doc.  Settings as
+    :class:`~vibrolab.identify.modal_fit.SinglePeakFitter`; ``n_bandwidths`` defaults to 2."""
 
-    def __init__(self, frequency_hz=None, *, fmin=None, fmax=None, n_bandwidths=2.0, frf_type=None, output=0):
-        self.frequency_hz = frequency_hz
-        self.fmin = fmin
-        self.fmax = fmax
-        self.n_bandwidths = float(n_bandwidths)
-        self.frf_type = frf_type
-        self.output = int(output)
+    N_BANDWIDTHS = 2.0
 
     def fit(self, frf, frequency_hz=None, *, start_damping_ratio=None):
         from .curve_fit import SDOFCurveFit

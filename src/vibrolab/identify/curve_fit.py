@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import SignalError
-from .modal_fit import FRF_POWER, ModalFit, frf_input, lsfd, modal_from_poles, poles_from
+from .modal_fit import FRF_POWER, ModalFit, SinglePeakFitter, frf_input, lsfd, modal_from_poles, poles_from
 
 __all__ = ["SDOFCurveFit", "sdof_curve_fit"]
 
@@ -53,7 +53,7 @@ def _rough_bandwidth_ratio(f, mag, k):
     return float(np.clip(z, 1e-5, 0.3)) if z > 0 else None
 
 
-class SDOFCurveFit:
+class SDOFCurveFit(SinglePeakFitter):
     """Fit one mode to the FRF peak nearest ``frequency_hz`` (or the largest peak in the band).
 
     Parameters: ``frequency_hz`` (approximate resonance), ``fmin``/``fmax`` (search band),
@@ -61,13 +61,7 @@ class SDOFCurveFit:
     ``output`` (row of a multi-output FRF).
     """
 
-    def __init__(self, frequency_hz=None, *, fmin=None, fmax=None, n_bandwidths=3.0, frf_type=None, output=0):
-        self.frequency_hz = frequency_hz
-        self.fmin = fmin
-        self.fmax = fmax
-        self.n_bandwidths = float(n_bandwidths)
-        self.frf_type = frf_type
-        self.output = int(output)
+    N_BANDWIDTHS = 3.0
 
     def fit(self, frf, frequency_hz=None):
         from scipy.optimize import least_squares

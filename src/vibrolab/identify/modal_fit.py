@@ -70,6 +70,23 @@ def frf_input(frf, frequency_hz=None, *, frf_type=None, fmin=None, fmax=None):
     return f[sel], H[:, sel], frf_type, sigma_w, est
 
 
+class SinglePeakFitter:
+    """Settings shared by the single-mode fitters (circle fit, SDOF curve fit): the approximate
+    resonance ``frequency_hz`` (None: the largest peak), the search band ``fmin``/``fmax`` (Hz),
+    the fit band half-width ``n_bandwidths`` in half-power bandwidths (None: the fitter's
+    ``N_BANDWIDTHS``), ``frf_type`` and ``output`` (row of a multi-output FRF)."""
+
+    N_BANDWIDTHS = 3.0
+
+    def __init__(self, frequency_hz=None, *, fmin=None, fmax=None, n_bandwidths=None, frf_type=None, output=0):
+        self.frequency_hz = frequency_hz
+        self.fmin = fmin
+        self.fmax = fmax
+        self.n_bandwidths = float(self.N_BANDWIDTHS if n_bandwidths is None else n_bandwidths)
+        self.frf_type = frf_type
+        self.output = int(output)
+
+
 def poles_from(natural_frequency_hz, damping_ratio) -> np.ndarray:
     """λ = −ζω + jω√(1−ζ²) (rad/s) for arrays of frequencies (Hz) and damping ratios."""
     w = 2 * np.pi * np.asarray(natural_frequency_hz, dtype=float)

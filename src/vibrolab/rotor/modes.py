@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ..analysis.state_space import complex_modes
+from ..analysis.state_space import EigenvalueQuantities, complex_modes
 from ..exceptions import ModelError
 from ..validation import require_int, require_number
 
@@ -76,7 +76,7 @@ def whirl_direction(shape: np.ndarray) -> str:
 
 
 @dataclass(frozen=True)
-class RotorModes:
+class RotorModes(EigenvalueQuantities):
     """Modes at one speed (rad/s). Frequencies in rad/s with ``_hz`` twins; shapes (n_dof, n)."""
 
     speed: float
@@ -96,20 +96,8 @@ class RotorModes:
         return self.eigenvalues.imag / (2 * np.pi)
 
     @property
-    def natural_frequencies(self) -> np.ndarray:
-        return np.abs(self.eigenvalues)
-
-    @property
     def natural_frequencies_hz(self) -> np.ndarray:
-        return np.abs(self.eigenvalues) / (2 * np.pi)
-
-    @property
-    def damping_ratios(self) -> np.ndarray:
-        return -self.eigenvalues.real / np.abs(self.eigenvalues)
-
-    @property
-    def logarithmic_decrements(self) -> np.ndarray:
-        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag
+        return self.natural_frequencies / (2 * np.pi)
 
     def to_dict(self) -> dict:
         return {"speed_rad_s": self.speed, "speed_rpm": self.speed * 60 / (2 * np.pi), "method": self.method,
