@@ -109,27 +109,18 @@ def element_force(kind, P, e, d, dd):
         return P[e, 0] * d + P[e, 1] * d * d * d
     if kind == 1:
         m = int(P[e, 0])
-        # integrate the slope from 0 to d
+        # integrate the slope from 0 to d: over [0, d] for d ≥ 0, minus over [d, 0] for d < 0
+        lo = min(d, 0.0)
+        hi = max(d, 0.0)
         f = 0.0
-        if d >= 0.0:
-            lo = 0.0
-            for i in range(m + 1):
-                b_hi = P[e, 1 + i] if i < m else np.inf
-                b_lo = P[e, i] if i > 0 else -np.inf
-                a = max(lo, b_lo)
-                b = min(d, b_hi)
-                if b > a:
-                    f += P[e, 1 + m + i] * (b - a)
-        else:
-            hi = 0.0
-            for i in range(m + 1):
-                b_hi = P[e, 1 + i] if i < m else np.inf
-                b_lo = P[e, i] if i > 0 else -np.inf
-                a = max(d, b_lo)
-                b = min(hi, b_hi)
-                if b > a:
-                    f -= P[e, 1 + m + i] * (b - a)
-        return f
+        for i in range(m + 1):
+            b_hi = P[e, 1 + i] if i < m else np.inf
+            b_lo = P[e, i] if i > 0 else -np.inf
+            a = max(lo, b_lo)
+            b = min(hi, b_hi)
+            if b > a:
+                f += P[e, 1 + m + i] * (b - a)
+        return f if d >= 0.0 else -f
     if kind == 2:
         if P[e, 3] < 0:
             return min(P[e, 0] * (d + P[e, 1]) + P[e, 2] * dd, 0.0) if d + P[e, 1] < 0.0 else 0.0
@@ -174,6 +165,21 @@ def inputs(t, src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src,
             f[i] += ch_vec[c, i] * val
 
 @njit(cache=True, _nrt=False, inline="always")
+def deformation(e, y, n, e_g, e_h, ub, wb, nb):
+    """(δ_e, δ_e') = g_e·(q, q') + h_e·(u, u') of element e at the state y = [q, q'] and the
+    base inputs ub, wb (the one rule of the model, δ = g·q + h·u)."""
+    d = 0.0
+    dd = 0.0
+    for j in range(n):
+        d += e_g[e, j] * y[j]
+        dd += e_g[e, j] * y[n + j]
+    for b in range(nb):
+        d += e_h[e, b] * ub[b]
+        dd += e_h[e, b] * wb[b]
+    return d, dd
+
+
+@njit(cache=True, _nrt=False, inline="always")
 def rhs(t, y, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, base_src, Kb, Cb,
         e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g):
     inputs(t, src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src, Kb, Cb, f)
@@ -193,14 +199,7 @@ def rhs(t, y, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_v
             acc -= K[i, j] * y[j] + C[i, j] * y[n + j]
         g[i] = acc
     for e in range(e_kind.shape[0]):
-        d = 0.0
-        dd = 0.0
-        for j in range(n):
-            d += e_g[e, j] * y[j]
-            dd += e_g[e, j] * y[n + j]
-        for b in range(nb):
-            d += e_h[e, b] * ub[b]
-            dd += e_h[e, b] * wb[b]
+        d, dd = deformation(e, y, n, e_g, e_h, ub, wb, nb)
         fe = element_force(e_kind[e], e_par, e, d, dd) - e_f0[e]
         for j in range(n):
             g[j] -= fe * e_g[e, j]
@@ -231,19 +230,128 @@ def all_switching(t, y, n, e_kind, e_par, e_g, e_h, ub_of_t, out, tmp):
     m = 0
     nb = ub_of_t.shape[0] // 2
     for e in range(e_kind.shape[0]):
-        d = 0.0
-        dd = 0.0
-        for j in range(n):
-            d += e_g[e, j] * y[j]
-            dd += e_g[e, j] * y[n + j]
-        for b in range(nb):
-            d += e_h[e, b] * ub_of_t[b]
-            dd += e_h[e, b] * ub_of_t[nb + b]
+        d, dd = deformation(e, y, n, e_g, e_h, ub_of_t[:nb], ub_of_t[nb:], nb)
         k = switching(e_kind[e], e_par, e, d, dd, tmp)
         for i in range(k):
             out[m + i] = tmp[i]
         m += k
     return m
+
+@njit(cache=True, _nrt=False, inline="always")
+def initial_step(t, t_end, y, dy, ny, rtol, atol, h_max):
+    """First step size (Hairer, Nørsett & Wanner I, §II.4, simplified)."""
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(ny):
+        sc = atol + rtol * abs(y[i])
+        d0 += (y[i] / sc) ** 2
+        d1 += (dy[i] / sc) ** 2
+    d0 = np.sqrt(d0 / ny)
+    d1 = np.sqrt(d1 / ny)
+    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    return min(h, h_max, t_end - t)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def pack_base(ub, wb, nb, ubw):
+    """Base displacements and rates packed into ubw for :func:`all_switching`."""
+    for b in range(nb):
+        ubw[b] = ub[b]
+        ubw[max(nb, 1) + b] = wb[b]
+
+
+@njit(cache=True, _nrt=False)
+def stages_of_step(t, h, y, ynew, ytmp, dy, Kst, TC, TA, TB, ny, n, Minv, K, C, src_code, src_par, src_tab,
+                   tgrid, ch_src, ch_vec, base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g):
+    """Stages 2..6 of the Dormand–Prince step from (t, y) with size h into Kst[1:6], then the
+    solution point ynew and its derivative Kst[6] (FSAL): one rhs call site."""
+    for s in range(1, 7):
+        if s < 6:
+            for i in range(ny):
+                acc = y[i]
+                for j in range(s):
+                    acc += h * TA[s, j] * Kst[j, i]
+                ytmp[i] = acc
+            ts = t + TC[s] * h
+        else:
+            for i in range(ny):
+                acc = y[i]
+                for j in range(6):
+                    acc += h * TB[j] * Kst[j, i]
+                ytmp[i] = acc
+                ynew[i] = acc
+            ts = t + h
+        rhs(ts, ytmp, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec,
+            base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
+        for i in range(ny):
+            Kst[s, i] = dy[i]
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def error_norm(y, ynew, Kst, TE, h, rtol, atol, ny):
+    """RMS of the embedded error estimate h Σ_j E_j k_j scaled by atol + rtol·max(|y|, |y_new|)
+    (Hairer, Nørsett & Wanner I, (II.4.11))."""
+    err = 0.0
+    for i in range(ny):
+        e = 0.0
+        for j in range(7):
+            e += TE[j] * Kst[j, i]
+        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+        err += (h * e / sc) ** 2
+    return np.sqrt(err / ny)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def any_sign_change(a, b, m):
+    for i in range(m):
+        if (a[i] < 0.0) != (b[i] < 0.0):
+            return True
+    return False
+
+
+@njit(cache=True, _nrt=False)
+def locate_event(t, h, y, Kst, TP, ny, n, n_switch, sw_old, sw_mid, sw_tmp, yint, ubw,
+                 src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src, Kb, Cb, f,
+                 e_kind, e_par, e_g, e_h):
+    """θ ∈ (0, 1] just past the first root of a switching function over the step [t, t + h],
+    by bisection on the dense output (the caller retakes the step to end there)."""
+    nb = base_src.shape[0]
+    lo = 0.0
+    hi = 1.0
+    for it in range(60):
+        th = 0.5 * (lo + hi)
+        for i in range(ny):
+            yint[i] = dense_value(y, h, th, Kst, TP, i)
+        inputs(t + th * h, src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src, Kb, Cb, f)
+        for b in range(nb):
+            s_ = base_src[b]
+            ubw[b] = u[s_] if s_ >= 0 else 0.0
+            ubw[max(nb, 1) + b] = w[s_] if s_ >= 0 else 0.0
+        all_switching(t + th * h, yint, n, e_kind, e_par, e_g, e_h, ubw[: 2 * nb], sw_mid, sw_tmp)
+        if any_sign_change(sw_old, sw_mid, n_switch):
+            hi = th
+        else:
+            lo = th
+        if hi - lo < 1e-10:
+            break
+    return hi
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def write_output(Y, t_out, k_out, t, tn, h, last, y, ynew, Kst, TP, ny):
+    """Dense output at the requested times in (t, tn]; returns the next output index."""
+    nt = t_out.shape[0]
+    while k_out < nt and t_out[k_out] <= tn:
+        if last and k_out == nt - 1:
+            for i in range(ny):
+                Y[k_out, i] = ynew[i]
+        else:
+            th = (t_out[k_out] - t) / h
+            for i in range(ny):
+                Y[k_out, i] = dense_value(y, h, th, Kst, TP, i)
+        k_out += 1
+    return k_out
+
 
 @njit(cache=True, _nrt=False)
 def integrate(n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, base_src, Kb, Cb,
@@ -256,39 +364,23 @@ def integrate(n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, 
     status 0 ok, 1 too many steps, 2 step size underflow."""
     ny = 2 * n
     nt = t_out.shape[0]
-    ns = src_code.shape[0]
     nb = base_src.shape[0]
     u, w, ub, wb, f, g, y, ynew, ytmp, yint, dy, sw_old, sw_new, sw_mid, sw_tmp, ubw = work
     Kst = stages
     for i in range(ny):
         y[i] = y0[i]
+        Y[0, i] = y[i]  # the first sample
     t = t_out[0]
     t_end = t_out[nt - 1]
-    nfev = 0
     rhs(t, y, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, base_src, Kb, Cb,
         e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
-    nfev += 1
+    nfev = 1
     for i in range(ny):
         Kst[0, i] = dy[i]
-    # write the first sample
-    for i in range(ny):
-        Y[0, i] = y[i]
     k_out = 1
-    # initial step (Hairer et al. §II.4, simplified)
-    d0 = 0.0
-    d1 = 0.0
-    for i in range(ny):
-        sc = atol + rtol * abs(y[i])
-        d0 += (y[i] / sc) ** 2
-        d1 += (dy[i] / sc) ** 2
-    d0 = np.sqrt(d0 / ny)
-    d1 = np.sqrt(d1 / ny)
-    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h = min(h, h_max, t_end - t)
+    h = initial_step(t, t_end, y, dy, ny, rtol, atol, h_max)
     if n_switch > 0:
-        for b in range(nb):
-            ubw[b] = ub[b]
-            ubw[max(nb, 1) + b] = wb[b]
+        pack_base(ub, wb, nb, ubw)
         all_switching(t, y, n, e_kind, e_par, e_g, e_h, ubw[: 2 * nb], sw_old, sw_tmp)
     n_steps = 0
     n_rej = 0
@@ -303,89 +395,29 @@ def integrate(n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, 
             h = t_end - t
             last = True
         tn = t + h
-        for s in range(1, 7):  # stages 2..6, then the solution point (FSAL): one rhs call site
-            if s < 6:
-                for i in range(ny):
-                    acc = y[i]
-                    for j in range(s):
-                        acc += h * TA[s, j] * Kst[j, i]
-                    ytmp[i] = acc
-                ts = t + TC[s] * h
-            else:
-                for i in range(ny):
-                    acc = y[i]
-                    for j in range(6):
-                        acc += h * TB[j] * Kst[j, i]
-                    ytmp[i] = acc
-                    ynew[i] = acc
-                ts = tn
-            rhs(ts, ytmp, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec,
-                base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
-            for i in range(ny):
-                Kst[s, i] = dy[i]
+        stages_of_step(t, h, y, ynew, ytmp, dy, Kst, TC, TA, TB, ny, n, Minv, K, C, src_code, src_par, src_tab,
+                       tgrid, ch_src, ch_vec, base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
         nfev += 6
-        err = 0.0
-        for i in range(ny):
-            e = 0.0
-            for j in range(7):
-                e += TE[j] * Kst[j, i]
-            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-            err += (h * e / sc) ** 2
-        err = np.sqrt(err / ny)
+        err = error_norm(y, ynew, Kst, TE, h, rtol, atol, ny)
         if err > 1.0:
             n_rej += 1
             h = h * max(0.2, 0.9 * err ** (-0.2))
             continue
         # events: a switching function changed sign over the step -> end the step at the root
         if n_switch > 0:
-            for b in range(nb):
-                ubw[b] = ub[b]
-                ubw[max(nb, 1) + b] = wb[b]
+            pack_base(ub, wb, nb, ubw)
             all_switching(tn, ynew, n, e_kind, e_par, e_g, e_h, ubw[: 2 * nb], sw_new, sw_tmp)
-            crossed = False
-            for i in range(n_switch):
-                if (sw_old[i] < 0.0) != (sw_new[i] < 0.0):
-                    crossed = True
-            if crossed:
-                lo = 0.0
-                hi = 1.0
-                for it in range(60):
-                    th = 0.5 * (lo + hi)
-                    for i in range(ny):
-                        yint[i] = dense_value(y, h, th, Kst, TP, i)
-                    inputs(t + th * h, src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src, Kb, Cb, f)
-                    for b in range(nb):
-                        s_ = base_src[b]
-                        ubw[b] = u[s_] if s_ >= 0 else 0.0
-                        ubw[max(nb, 1) + b] = w[s_] if s_ >= 0 else 0.0
-                    all_switching(t + th * h, yint, n, e_kind, e_par, e_g, e_h, ubw[: 2 * nb], sw_mid, sw_tmp)
-                    any_cross = False
-                    for i in range(n_switch):
-                        if (sw_old[i] < 0.0) != (sw_mid[i] < 0.0):
-                            any_cross = True
-                    if any_cross:
-                        hi = th
-                    else:
-                        lo = th
-                    if hi - lo < 1e-10:
-                        break
+            if any_sign_change(sw_old, sw_new, n_switch):
+                hi = locate_event(t, h, y, Kst, TP, ny, n, n_switch, sw_old, sw_mid, sw_tmp, yint, ubw,
+                                  src_code, src_par, src_tab, tgrid, u, w, ch_src, ch_vec, base_src, Kb, Cb, f,
+                                  e_kind, e_par, e_g, e_h)
                 if hi < 1.0 - 1e-7 and hi * h > 1e-13 * span:
                     h = hi * h * (1.0 + 1e-9)
                     n_rej += 1
                     continue
             for i in range(n_switch):
                 sw_old[i] = sw_new[i]
-        # dense output at the requested times in (t, tn]
-        while k_out < nt and t_out[k_out] <= tn:
-            tk = t_out[k_out]
-            if last and k_out == nt - 1:
-                for i in range(ny):
-                    Y[k_out, i] = ynew[i]
-            else:
-                th = (tk - t) / h
-                for i in range(ny):
-                    Y[k_out, i] = dense_value(y, h, th, Kst, TP, i)
-            k_out += 1
+        k_out = write_output(Y, t_out, k_out, t, tn, h, last, y, ynew, Kst, TP, ny)
         # accept
         t = tn
         for i in range(ny):
@@ -396,9 +428,7 @@ def integrate(n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, 
             break
         fac = 0.9 * err ** (-0.2) if err > 0 else 10.0
         h = min(h * min(10.0, max(0.2, fac)), h_max)
-    # restore FSAL derivative consistency is not needed after the end
     return 0, n_steps, n_rej, nfev, t
-
 
 
 def workspace(n, ns, nb, n_switch):
