@@ -33,6 +33,7 @@ import warnings
 import numpy as np
 
 from ._deprecation import deprecated, renamed_arguments
+from ._fields import in_hz, stored
 from .exceptions import ParameterError, VibrolabWarning
 from .sdof_isolation import STANDARD_GRAVITY, IsolatorDesign, isolator_design  # noqa: F401
 
@@ -149,42 +150,20 @@ class SDOF:
         return hash((self._m, self._k, self._c))
 
     # -- parameters ---------------------------------------------------------------------
-    @property
-    def given(self) -> tuple:
-        """What the constructor was given: ('stiffness'|'static_deflection', 'damping'|'damping_ratio'|None)."""
-        return self._given
-
-    @property
-    def mass(self) -> float:
-        """m (kg)."""
-        return self._m
-
-    @property
-    def stiffness(self) -> float:
-        """k (N/m)."""
-        return self._k
-
-    @property
-    def gravity(self) -> float:
-        """g (m/s²) used for the static deflection."""
-        return self._g
+    given = stored("_given", "What the constructor was given: ('stiffness'|'static_deflection', "
+                             "'damping'|'damping_ratio'|None).")
+    mass = stored("_m", "m (kg).")
+    stiffness = stored("_k", "k (N/m).")
+    gravity = stored("_g", "g (m/s²) used for the static deflection.")
 
     @property
     def static_deflection(self) -> float:
         """δst = m g / k (m)  (Rao §2.2)."""
         return self._m * self._g / self._k
 
-    @property
-    def damping_coefficient(self) -> float:
-        """c (N·s/m)."""
-        return self._c
-
+    damping_coefficient = stored("_c", "c (N·s/m).")
     damping = damping_coefficient
-
-    @property
-    def damping_ratio(self) -> float:
-        """ζ = c / c_cr  (Rao §2.6)."""
-        return self._zeta
+    damping_ratio = stored("_zeta", "ζ = c / c_cr  (Rao §2.6).")
 
     # -- derived ------------------------------------------------------------------------
     @property
@@ -192,10 +171,7 @@ class SDOF:
         """ωn = √(k/m) (rad/s)  (Rao §2.2)."""
         return math.sqrt(self._k / self._m)
 
-    @property
-    def natural_frequency_hz(self) -> float:
-        """fn = ωn / 2π (Hz)  (Rao §2.2)."""
-        return self.natural_frequency / (2.0 * math.pi)
+    natural_frequency_hz = in_hz("natural_frequency", "fn = ωn / 2π (Hz)  (Rao §2.2).")
 
     @property
     def natural_period(self) -> float:
@@ -230,10 +206,7 @@ class SDOF:
         z = self._zeta
         return self.natural_frequency * math.sqrt((1.0 - z) * (1.0 + z))
 
-    @property
-    def damped_natural_frequency_hz(self):
-        wd = self.damped_natural_frequency
-        return None if wd is None else wd / (2.0 * math.pi)
+    damped_natural_frequency_hz = in_hz("damped_natural_frequency", "fd = ωd / 2π (Hz); ``None`` when ζ >= 1.")
 
     @property
     def damped_natural_period(self):

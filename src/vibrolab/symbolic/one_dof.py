@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from .._fields import in_hz
 from ..exceptions import ModelError
 
 
@@ -96,10 +97,7 @@ class EnergyMethod:
             return None
         return float(v)
 
-    @property
-    def natural_frequency_hz(self):
-        v = self.natural_frequency_value
-        return None if v is None else v / (2 * math.pi)
+    natural_frequency_hz = in_hz("natural_frequency_value", "f_n = ω_n / 2π (Hz) at the substituted values, or None.")
 
     @property
     def divergence_rate(self):
