@@ -309,34 +309,40 @@ class SDOF:
         """MF at forcing frequency Ω (rad/s)."""
         return magnification_factor(self.frequency_ratio(angular_frequency), self._zeta)
 
-    def _warn_resonance(self, r: float, what: str):
+    def _warn_resonance(self, r: float, what: str, stacklevel: int = 3):
         if self._zeta == 0.0 and r == 1.0:
             warnings.warn(
                 f"undamped SDOF driven at its natural frequency: the {what} grows without bound "
                 "(steady state does not exist; see harmonic_response for the linear growth)",
                 VibrolabWarning,
-                stacklevel=3,
+                stacklevel=stacklevel,
             )
+
+    def _harmonic(self, angular_frequency):
+        """(Ω, r, MF, TR, φ, φ_T) at Ω (rad/s): the frequency ratio, magnification factor,
+        transmissibility and the two phase lags shared by every steady state (Rao §3.4, §3.6);
+        warns at an undamped resonance."""
+        w = _non_negative(angular_frequency, "angular_frequency", "rad/s")
+        r = w / self.natural_frequency
+        self._warn_resonance(r, "amplitude", stacklevel=5)
+        z = self._zeta
+        return w, r, magnification_factor(r, z), transmissibility(r, z), phase_angle(r, z), transmissibility_phase(r, z)
 
     @renamed_arguments(frequency="angular_frequency")
     def steady_state(self, force_amplitude, angular_frequency) -> SteadyState:
         """Steady state under F0 sin(Ωt + ψ), Ω in rad/s (Rao §3.4, §9.10)."""
         f0 = _non_negative(force_amplitude, "force_amplitude", "N")
-        w = _non_negative(angular_frequency, "angular_frequency", "rad/s")
-        r = w / self.natural_frequency
-        self._warn_resonance(r, "amplitude")
-        mf = magnification_factor(r, self._zeta)
-        tr = transmissibility(r, self._zeta)
+        w, r, mf, tr, phi, phi_t = self._harmonic(angular_frequency)
         return SteadyState(
             force_amplitude=f0,
             frequency=w,
             frequency_ratio=r,
             magnification_factor=mf,
-            phase=phase_angle(r, self._zeta),
+            phase=phi,
             amplitude=f0 / self._k * mf,
             transmissibility=tr,
             transmitted_force_amplitude=f0 * tr,
-            transmitted_force_phase=transmissibility_phase(r, self._zeta),
+            transmitted_force_phase=phi_t,
             isolation_percent=100.0 * (1.0 - tr),
         )
 
@@ -359,12 +365,8 @@ class SDOF:
     def unbalance_response(self, unbalance, angular_frequency) -> UnbalanceResponse:
         """Rotating unbalance m_u e (kg·m) at speed Ω (rad/s); the SDOF mass is the total mass M."""
         me = _non_negative(unbalance, "unbalance", "kg*m")
-        w = _non_negative(angular_frequency, "angular_frequency", "rad/s")
-        r = w / self.natural_frequency
-        self._warn_resonance(r, "amplitude")
-        mf = magnification_factor(r, self._zeta)
+        w, r, mf, tr, phi, phi_t = self._harmonic(angular_frequency)
         nu = normalized_unbalance_amplitude(r, self._zeta)
-        tr = transmissibility(r, self._zeta)
         force = me * w * w
         return UnbalanceResponse(
             unbalance=me,
@@ -373,31 +375,28 @@ class SDOF:
             magnification_factor=mf,
             normalized_amplitude=nu,
             amplitude=me / self._m * nu,
-            phase=phase_angle(r, self._zeta),
+            phase=phi,
             force_amplitude=force,
             transmissibility=tr,
             transmitted_force_amplitude=force * tr,
-            transmitted_force_phase=transmissibility_phase(r, self._zeta),
+            transmitted_force_phase=phi_t,
         )
 
     @renamed_arguments(frequency="angular_frequency")
     def base_motion_response(self, base_amplitude, angular_frequency) -> BaseMotionResponse:
         """Support motion Y sin Ωt, Ω in rad/s (Rao §3.6)."""
         y = _non_negative(base_amplitude, "base_amplitude", "m")
-        w = _non_negative(angular_frequency, "angular_frequency", "rad/s")
-        r = w / self.natural_frequency
-        self._warn_resonance(r, "amplitude")
-        tr = transmissibility(r, self._zeta)
+        w, r, mf, tr, phi, phi_t = self._harmonic(angular_frequency)
         return BaseMotionResponse(
             base_amplitude=y,
             frequency=w,
             frequency_ratio=r,
-            magnification_factor=magnification_factor(r, self._zeta),
+            magnification_factor=mf,
             displacement_transmissibility=tr,
             absolute_amplitude=y * tr,
-            absolute_phase=transmissibility_phase(r, self._zeta),
+            absolute_phase=phi_t,
             relative_amplitude=y * relative_motion_ratio(r, self._zeta),
-            relative_phase=phase_angle(r, self._zeta),
+            relative_phase=phi,
             base_force_amplitude=self._k * y * r * r * tr,  # = m Ω² X, Rao §3.6
         )
 
