@@ -166,18 +166,35 @@ def _end_with_mass(ends, mass):
     return (ends[0], WaveEnd(stiffness=ends[1].stiffness, mass=ends[1].mass + mass))
 
 
+def _uniform_bar_options(modulus, section_help, size, end, length_example):
+    """The options of a uniform bar command (rod, shaft), in this order: --bc, --length, the
+    modulus (flag, name, help), --rho, --section, the section size (flag, name, dimension, help),
+    the end inertia (flag, name, dimension, help), --modes, --points, --json, --plot."""
+    options = [
+        click.option("--bc", "boundary", default="fixed-free", show_default=True,
+                     help="End codes fixed, free joined by '-'."),
+        quantity_option("--length", dimension="length", required=True, help=f'Length, e.g. "{length_example}".'),
+        quantity_option(modulus[0], modulus[1], dimension="pressure", required=True, help=modulus[2]),
+        quantity_option("--rho", "density", dimension="density", required=True, help="Density."),
+        click.option("--section", default=None, help=section_help),
+        quantity_option(size[0], size[1], dimension=size[2], default=None, help=size[3]),
+        quantity_option(end[0], end[1], dimension=end[2], default=None, help=end[3]),
+        _MODES, _POINTS, _JSON, _PLOT,
+    ]
+
+    def decorate(command):
+        for option in reversed(options):
+            command = option(command)
+        return command
+
+    return decorate
+
+
 @click.command("rod")
-@click.option("--bc", "boundary", default="fixed-free", show_default=True, help="End codes fixed, free joined by '-'.")
-@quantity_option("--length", dimension="length", required=True, help='Length, e.g. "2 m".')
-@quantity_option("--E", "youngs_modulus", dimension="pressure", required=True, help='Young\'s modulus.')
-@quantity_option("--rho", "density", dimension="density", required=True, help="Density.")
-@click.option("--section", default=None, help="rect:b=..,h=.., circle:D=.., tube:D=..,d=.. (or --A).")
-@quantity_option("--A", "area", dimension="area", default=None, help="Cross-section area.")
-@quantity_option("--tip-mass", "tip_mass", dimension="mass", default=None, help="Point mass at the right end.")
-@_MODES
-@_POINTS
-@_JSON
-@_PLOT
+@_uniform_bar_options(("--E", "youngs_modulus", "Young's modulus."),
+                      "rect:b=..,h=.., circle:D=.., tube:D=..,d=.. (or --A).",
+                      ("--A", "area", "area", "Cross-section area."),
+                      ("--tip-mass", "tip_mass", "mass", "Point mass at the right end."), "2 m")
 def rod(boundary, length, youngs_modulus, density, section, area, tip_mass, n_modes, n_points, as_json, plot_path):
     """Exact axial natural frequencies and mode shapes of a uniform rod."""
     from ..continuous import axial_rod
@@ -193,18 +210,10 @@ def rod(boundary, length, youngs_modulus, density, section, area, tip_mass, n_mo
 
 
 @click.command("shaft")
-@click.option("--bc", "boundary", default="fixed-free", show_default=True, help="End codes fixed, free joined by '-'.")
-@quantity_option("--length", dimension="length", required=True, help='Length, e.g. "1.2 m".')
-@quantity_option("--G", "shear_modulus", dimension="pressure", required=True, help='Shear modulus, e.g. "80 GPa".')
-@quantity_option("--rho", "density", dimension="density", required=True, help="Density.")
-@click.option("--section", default=None, help="circle:D=.. or tube:D=..,d=.. (or --J).")
-@quantity_option("--J", "polar_moment", dimension="second_moment_of_area", default=None, help="Polar moment of area.")
-@quantity_option("--disk-inertia", "disk_inertia", dimension="inertia", default=None,
-                 help="Rotor inertia at the right end (kg*m^2).")
-@_MODES
-@_POINTS
-@_JSON
-@_PLOT
+@_uniform_bar_options(("--G", "shear_modulus", 'Shear modulus, e.g. "80 GPa".'),
+                      "circle:D=.. or tube:D=..,d=.. (or --J).",
+                      ("--J", "polar_moment", "second_moment_of_area", "Polar moment of area."),
+                      ("--disk-inertia", "disk_inertia", "inertia", "Rotor inertia at the right end (kg*m^2)."), "1.2 m")
 def shaft(boundary, length, shear_modulus, density, section, polar_moment, disk_inertia, n_modes, n_points, as_json,
           plot_path):
     """Exact torsional natural frequencies and mode shapes of a uniform round shaft."""

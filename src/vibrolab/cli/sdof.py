@@ -341,13 +341,9 @@ def stiffness(kind, E, A, I, L, G, J, d, d_inner, D, n, b, h, k, as_json):  # no
         clash = [k for k, v in dims.items() if v is not None]
         if given is not None and clash:
             raise ParameterError(f"stiffness {kind}: give {prop} or the section dimensions {', '.join(clash)}, not both")
-    if kind == "rod":
-        if A is None and d is not None:
-            A = el.circle_area(d, d_inner)
-            out["area_m2"] = A
-        _need(kind, E=E, A=A, L=L)
-        value = el.rod_stiffness(E, A, L)
-        inputs = [("E", E, "Pa"), ("A", A, "m^2"), ("L", L, "m")]
+    if kind in ("rod", "shaft"):
+        value, inputs = _uniform_member(kind, out, E if kind == "rod" else G, A if kind == "rod" else J, L, d, d_inner)
+        torsional = kind == "shaft"
     elif kind in ("cantilever", "simply-supported", "fixed-fixed"):
         if I is None and d is not None:
             I = el.second_moment_of_area_circle(d, d_inner)  # noqa: E741
@@ -360,14 +356,6 @@ def stiffness(kind, E, A, I, L, G, J, d, d_inner, D, n, b, h, k, as_json):  # no
                 "fixed-fixed": el.fixed_fixed_stiffness}[kind]
         value = func(E, I, L)
         inputs = [("E", E, "Pa"), ("I", I, "m^4"), ("L", L, "m")]
-    elif kind == "shaft":
-        if J is None and d is not None:
-            J = el.polar_moment_of_area(d, d_inner)
-            out["polar_moment_of_area_m4"] = J
-        _need(kind, G=G, J=J, L=L)
-        value = el.shaft_torsional_stiffness(G, J, L)
-        inputs = [("G", G, "Pa"), ("J", J, "m^4"), ("L", L, "m")]
-        torsional = True
     elif kind == "coil":
         _need(kind, G=G, d=d, D=D, n=n)
         value = el.coil_spring_stiffness(G, d, D, n)
@@ -388,6 +376,22 @@ def stiffness(kind, E, A, I, L, G, J, d, d_inner, D, n, b, h, k, as_json):  # no
     rows.append(("formula", FORMULAS[kind]))
     rows.append(("stiffness" if not torsional else "torsional stiffness", fmt(value, unit)))
     emit_table(rows, headers=(kind, "value"))
+
+
+def _uniform_member(kind, out, modulus, section, L, d, d_inner):
+    """(stiffness, input rows) of a rod (EA/L) or a shaft (GJ/L); the section A or J comes from
+    a round section ``d`` (hollow with ``d_inner``) when it is not given, and is then reported."""
+    from .. import elements as el
+
+    mod_name, sec_name, sec_unit, sec_key, from_round, formula = {
+        "rod": ("E", "A", "m^2", "area_m2", el.circle_area, el.rod_stiffness),
+        "shaft": ("G", "J", "m^4", "polar_moment_of_area_m4", el.polar_moment_of_area, el.shaft_torsional_stiffness),
+    }[kind]
+    if section is None and d is not None:
+        section = from_round(d, d_inner)
+        out[sec_key] = section
+    _need(kind, **{mod_name: modulus, sec_name: section, "L": L})
+    return formula(modulus, section, L), [(mod_name, modulus, "Pa"), (sec_name, section, sec_unit), ("L", L, "m")]
 
 
 # ---------------------------------------------------------------------------- damping
