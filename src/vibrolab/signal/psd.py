@@ -17,6 +17,7 @@ import numpy as np
 
 from ..exceptions import SignalError
 from ._input import as_1d, as_channels, band_mask
+from .spectrum import averaged_spectrum_keys
 from .windows import get_window, parse_window
 
 __all__ = ["PSD", "Spectrogram", "psd", "spectrogram"]
@@ -59,13 +60,7 @@ class PSD:
         return {
             "frequency_hz": self.frequency_hz,
             "psd": p if self.psd.shape[0] == 1 else self.psd,
-            "channels": list(self.channels),
-            "units": self.units[0] if len(set(self.units)) == 1 else list(self.units),
-            "scaling": self.scaling,
-            "window": self.window,
-            "fs_hz": self.fs,
-            "resolution_hz": self.resolution_hz,
-            "n_averages": self.n_averages,
+            **averaged_spectrum_keys(self),
             "peaks": [{"frequency_hz": float(self.frequency_hz[i]), "amplitude": float(p[i])} for i in idx],
         }
 

@@ -37,6 +37,22 @@ from .windows import get_window, parse_window
 __all__ = ["Spectrum", "SpectralPeak", "amplitude_spectrum", "hann_spectrum_from_rfft", "find_peaks", "largest_peaks"]
 
 
+def averaged_spectrum_keys(result) -> dict:
+    """The ``to_dict`` keys a :class:`Spectrum` and a :class:`~vibrolab.signal.psd.PSD` share:
+    channels, units (one string when every channel has the same), scaling, window, fs_hz,
+    resolution_hz and n_averages."""
+    units = result.units
+    return {
+        "channels": list(result.channels),
+        "units": units[0] if len(set(units)) == 1 else list(units),
+        "scaling": result.scaling,
+        "window": result.window,
+        "fs_hz": result.fs,
+        "resolution_hz": result.resolution_hz,
+        "n_averages": result.n_averages,
+    }
+
+
 @dataclass(frozen=True)
 class SpectralPeak:
     frequency_hz: float
@@ -88,13 +104,7 @@ class Spectrum:
         return {
             "frequency_hz": self.frequency_hz,
             "amplitude": self.amplitude[0] if self.amplitude.shape[0] == 1 else self.amplitude,
-            "channels": list(self.channels),
-            "units": self.units[0] if len(set(self.units)) == 1 else list(self.units),
-            "scaling": self.scaling,
-            "window": self.window,
-            "fs_hz": self.fs,
-            "resolution_hz": self.resolution_hz,
-            "n_averages": self.n_averages,
+            **averaged_spectrum_keys(self),
             "peaks": [p.to_dict() for ch in range(len(self.channels)) for p in self.peaks(n_peaks, channel=ch)],
         }
 
