@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._fields import KeyedDict, hz
 from .exceptions import ParameterError
 from .sdof_ratios import _non_negative, _positive
 
@@ -14,7 +15,7 @@ STANDARD_GRAVITY = 9.80665
 
 
 @dataclass(frozen=True)
-class IsolatorDesign:
+class IsolatorDesign(KeyedDict):
     """Mount that gives a target force transmissibility at a forcing frequency (Rao §9.10)."""
 
     mass: float
@@ -27,19 +28,18 @@ class IsolatorDesign:
     static_deflection: float
     damping: float
 
-    def to_dict(self) -> dict:
-        return {
-            "mass_kg": self.mass,
-            "forcing_frequency_rad_s": self.frequency,
-            "target_transmissibility": self.target_transmissibility,
-            "damping_ratio": self.damping_ratio,
-            "frequency_ratio": self.frequency_ratio,
-            "natural_frequency_rad_s": self.natural_frequency,
-            "natural_frequency_hz": self.natural_frequency / (2 * math.pi),
-            "stiffness_n_per_m": self.stiffness,
-            "static_deflection_m": self.static_deflection,
-            "damping_coefficient_n_s_per_m": self.damping,
-        }
+    JSON_KEYS = {
+        "mass_kg": "mass",
+        "forcing_frequency_rad_s": "frequency",
+        "target_transmissibility": "target_transmissibility",
+        "damping_ratio": "damping_ratio",
+        "frequency_ratio": "frequency_ratio",
+        "natural_frequency_rad_s": "natural_frequency",
+        "natural_frequency_hz": hz("natural_frequency"),
+        "stiffness_n_per_m": "stiffness",
+        "static_deflection_m": "static_deflection",
+        "damping_coefficient_n_s_per_m": "damping",
+    }
 
 
 def isolator_design(mass, frequency, target_transmissibility, damping_ratio=0.0, *, gravity=STANDARD_GRAVITY):

@@ -11,13 +11,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._fields import KeyedDict, constant, hz
+
 
 def _f(x):
     return None if x is None else float(x)
 
 
 @dataclass(frozen=True)
-class SteadyState:
+class SteadyState(KeyedDict):
     """Steady-state response to a harmonic force F0 sin(Ωt + ψ): x = X sin(Ωt + ψ − φ).
 
     ``transmitted_force_*`` is the force through spring and damper into the foundation,
@@ -35,26 +37,25 @@ class SteadyState:
     transmitted_force_phase: float
     isolation_percent: float
 
-    def to_dict(self) -> dict:
-        return {
-            "excitation": "force",
-            "force_amplitude_n": self.force_amplitude,
-            "forcing_frequency_rad_s": self.frequency,
-            "forcing_frequency_hz": self.frequency / (2 * math.pi),
-            "frequency_ratio": self.frequency_ratio,
-            "magnification_factor": self.magnification_factor,
-            "phase_rad": self.phase,
-            "steady_state_amplitude_m": self.amplitude,
-            "transmissibility": self.transmissibility,
-            "force_transmissibility": self.transmissibility,  # F_T/F0 (the same number, named)
-            "transmitted_force_amplitude_n": self.transmitted_force_amplitude,
-            "transmitted_force_phase_rad": self.transmitted_force_phase,
-            "isolation_percent": self.isolation_percent,
-        }
+    JSON_KEYS = {
+        "excitation": constant("force"),
+        "force_amplitude_n": "force_amplitude",
+        "forcing_frequency_rad_s": "frequency",
+        "forcing_frequency_hz": hz("frequency"),
+        "frequency_ratio": "frequency_ratio",
+        "magnification_factor": "magnification_factor",
+        "phase_rad": "phase",
+        "steady_state_amplitude_m": "amplitude",
+        "transmissibility": "transmissibility",
+        "force_transmissibility": "transmissibility",  # F_T/F0 (the same number, named)
+        "transmitted_force_amplitude_n": "transmitted_force_amplitude",
+        "transmitted_force_phase_rad": "transmitted_force_phase",
+        "isolation_percent": "isolation_percent",
+    }
 
 
 @dataclass(frozen=True)
-class UnbalanceResponse:
+class UnbalanceResponse(KeyedDict):
     """Rotating unbalance m e at speed Ω: force m e Ω² sin Ωt on the machine of total mass M.
 
     X = (m e / M) r² MF  (Rao §3.7); transmitted force = m e Ω² TR.
@@ -72,23 +73,22 @@ class UnbalanceResponse:
     transmitted_force_amplitude: float
     transmitted_force_phase: float
 
-    def to_dict(self) -> dict:
-        return {
-            "excitation": "unbalance",
-            "unbalance_kg_m": self.unbalance,
-            "forcing_frequency_rad_s": self.speed,
-            "forcing_frequency_hz": self.speed / (2 * math.pi),
-            "speed_rpm": self.speed * 60 / (2 * math.pi),
-            "frequency_ratio": self.frequency_ratio,
-            "magnification_factor": self.magnification_factor,
-            "normalized_unbalance_amplitude": self.normalized_amplitude,
-            "steady_state_amplitude_m": self.amplitude,
-            "phase_rad": self.phase,
-            "unbalance_force_amplitude_n": self.force_amplitude,
-            "transmissibility": self.transmissibility,
-            "transmitted_force_amplitude_n": self.transmitted_force_amplitude,
-            "transmitted_force_phase_rad": self.transmitted_force_phase,
-        }
+    JSON_KEYS = {
+        "excitation": constant("unbalance"),
+        "unbalance_kg_m": "unbalance",
+        "forcing_frequency_rad_s": "speed",
+        "forcing_frequency_hz": hz("speed"),
+        "speed_rpm": lambda r: r.speed * 60 / (2 * math.pi),
+        "frequency_ratio": "frequency_ratio",
+        "magnification_factor": "magnification_factor",
+        "normalized_unbalance_amplitude": "normalized_amplitude",
+        "steady_state_amplitude_m": "amplitude",
+        "phase_rad": "phase",
+        "unbalance_force_amplitude_n": "force_amplitude",
+        "transmissibility": "transmissibility",
+        "transmitted_force_amplitude_n": "transmitted_force_amplitude",
+        "transmitted_force_phase_rad": "transmitted_force_phase",
+    }
 
     def summary(self) -> str:
         return (f"unbalance {self.unbalance:g} kg·m at {self.speed:.4g} rad/s (r = {self.frequency_ratio:.4g}): "
