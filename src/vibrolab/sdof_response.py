@@ -41,11 +41,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._deprecation import renamed_arguments
+from ._fields import KeyedDict
 from .exceptions import ParameterError
 
 
 @dataclass(frozen=True)
-class TimeResponse:
+class TimeResponse(KeyedDict):
     """Displacement (m), velocity (m/s) and acceleration (m/s²) at ``time`` (s).
 
     ``envelope`` (m, or None) is the decaying amplitude e^(−σt) X0 of an underdamped free
@@ -87,15 +88,14 @@ class TimeResponse:
             text += f", steady-state amplitude {self.steady_state_amplitude:.4g} m"
         return text
 
-    def to_dict(self) -> dict:
-        return {
-            "kind": self.kind,
-            "time_s": self.time,
-            "displacement_m": self.displacement,
-            "velocity_m_per_s": self.velocity,
-            "acceleration_m_per_s2": self.acceleration,
-            "steady_state_amplitude_m": self.steady_state_amplitude,
-        }
+    JSON_KEYS = {
+        "kind": "kind",
+        "time_s": "time",
+        "displacement_m": "displacement",
+        "velocity_m_per_s": "velocity",
+        "acceleration_m_per_s2": "acceleration",
+        "steady_state_amplitude_m": "steady_state_amplitude",
+    }
 
     def to_dataframe(self):
         """One row per sample: ``time_s``, ``displacement_m``, ``velocity_m_s``,

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._fields import KeyedDict
 from ..exceptions import ModelError, ParameterError
 from . import _frf_paths as paths
 from .eigen import _is_sparse, bandwidths, is_symmetric
@@ -43,7 +44,7 @@ MAX_MODAL_DOFS = 1500
 
 
 @dataclass(frozen=True)
-class FrequencyResponse:
+class FrequencyResponse(KeyedDict):
     """Complex FRF matrix ``values`` (n_outputs, n_inputs, n_frequencies).
 
     ``units`` is one string when every pair has the same unit, else a nested list
@@ -99,18 +100,17 @@ class FrequencyResponse:
                     lines.append(f"  {out}/{inp}: peak {mag[i, j, k]:.4g} {self.unit(out, inp)} at {f[k]:.4g} Hz")
         return "\n".join(lines)
 
-    def to_dict(self) -> dict:
-        return {
-            "model": self.model_name,
-            "quantity": self.quantity,
-            "method": self.method,
-            "inputs": list(self.inputs),
-            "outputs": list(self.outputs),
-            "units": self.units,
-            "frequency_hz": self.frequency_hz.tolist(),
-            "magnitude": self.magnitude.tolist(),
-            "phase_rad": self.phase.tolist(),
-        }
+    JSON_KEYS = {
+        "model": "model_name",
+        "quantity": "quantity",
+        "method": "method",
+        "inputs": lambda r: list(r.inputs),
+        "outputs": lambda r: list(r.outputs),
+        "units": "units",
+        "frequency_hz": lambda r: r.frequency_hz.tolist(),
+        "magnitude": lambda r: r.magnitude.tolist(),
+        "phase_rad": lambda r: r.phase.tolist(),
+    }
 
     def to_dataframe(self):
         """One row per frequency (index ``frequency_hz``), one complex column per pair named

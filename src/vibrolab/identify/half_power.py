@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._fields import KeyedDict, constant
 from ..exceptions import ParameterError, SignalError
 
 __all__ = ["HalfPower", "HalfPowerResult", "damping_from_half_power", "half_power_damping_ratio"]
@@ -76,7 +77,7 @@ def _exact_displacement(f1: float, f2: float):
 
 
 @dataclass(frozen=True)
-class HalfPowerResult:
+class HalfPowerResult(KeyedDict):
     """ζ and fn from the half-power points of an amplitude curve (frequencies in Hz)."""
 
     damping_ratio: float
@@ -102,23 +103,22 @@ class HalfPowerResult:
     def quality_factor(self) -> float:
         return 1.0 / (2.0 * self.damping_ratio)
 
-    def to_dict(self) -> dict:
-        return {
-            "method": "half-power",
-            "half_power_formula": self.method,
-            "response": self.response,
-            "damping_ratio": self.damping_ratio,
-            "damping_ratio_approximate": self.damping_ratio_approximate,
-            "logarithmic_decrement": None,
-            "natural_frequency_hz": self.natural_frequency_hz,
-            "natural_frequency_rad_s": self.natural_frequency,
-            "peak_frequency_hz": self.peak_frequency_hz,
-            "peak_amplitude": self.peak_amplitude,
-            "lower_half_power_frequency_hz": self.lower_frequency_hz,
-            "upper_half_power_frequency_hz": self.upper_frequency_hz,
-            "half_power_bandwidth_hz": self.bandwidth_hz,
-            "quality_factor": self.quality_factor,
-        }
+    JSON_KEYS = {
+        "method": constant("half-power"),
+        "half_power_formula": "method",
+        "response": "response",
+        "damping_ratio": "damping_ratio",
+        "damping_ratio_approximate": "damping_ratio_approximate",
+        "logarithmic_decrement": constant(None),
+        "natural_frequency_hz": "natural_frequency_hz",
+        "natural_frequency_rad_s": "natural_frequency",
+        "peak_frequency_hz": "peak_frequency_hz",
+        "peak_amplitude": "peak_amplitude",
+        "lower_half_power_frequency_hz": "lower_frequency_hz",
+        "upper_half_power_frequency_hz": "upper_frequency_hz",
+        "half_power_bandwidth_hz": "bandwidth_hz",
+        "quality_factor": "quality_factor",
+    }
 
     def summary(self) -> str:
         return (
