@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import SignalError
-from .record import check_signal_fs
+from .record import check_signal_fs, sample_matrix
 
 
 def as_channels(x, fs=None, *, what: str = "signal", channels=None, units=None):
@@ -19,19 +19,7 @@ def as_channels(x, fs=None, *, what: str = "signal", channels=None, units=None):
     if isinstance(x, Signal):
         fs_out = x.fs if fs is None else check_fs(fs, what)
         return x.data, fs_out, x.channels, x.units
-    data = np.asarray(x)
-    if data.dtype.kind == "c":
-        raise SignalError(f"{what}: samples must be real, got complex data")
-    try:
-        data = np.asarray(data, dtype=float)
-    except (TypeError, ValueError):
-        raise SignalError(f"{what}: samples must be numbers") from None
-    if data.ndim == 1:
-        data = data[np.newaxis, :]
-    if data.ndim != 2:
-        raise SignalError(f"{what}: expected (n_samples,) or (n_channels, n_samples), got shape {data.shape}")
-    if data.shape[-1] == 0:
-        raise SignalError(f"{what}: empty signal")
+    data = sample_matrix(x, what)
     if not np.all(np.isfinite(data)):
         i = int(np.argwhere(~np.isfinite(data))[0][-1])
         raise SignalError(f"{what}: NaN or infinite samples (first at sample {i})")

@@ -18,6 +18,26 @@ from ..exceptions import SignalError
 __all__ = ["Signal", "require_variance", "check_signal_fs", "units_tuple"]
 
 
+def sample_matrix(samples, where: str, *, copy: bool = False) -> np.ndarray:
+    """Samples as a real float64 (n_channels, n_samples) array (a 1-D array is one channel);
+    refuses complex, non-numeric, other-rank and empty data with an error naming ``where``.
+    ``copy`` makes a new array even when the input already is one."""
+    data = np.asarray(samples)
+    if data.dtype.kind == "c":
+        raise SignalError(f"{where}: samples must be real numbers, got complex data")
+    try:
+        data = np.array(data, dtype=np.float64) if copy else np.asarray(data, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise SignalError(f"{where}: samples must be numbers, got dtype {data.dtype}") from None
+    if data.ndim == 1:
+        data = data[np.newaxis, :]
+    if data.ndim != 2:
+        raise SignalError(f"{where}: data must be (n_samples,) or (n_channels, n_samples), got shape {data.shape}")
+    if data.shape[0] == 0 or data.shape[1] == 0:
+        raise SignalError(f"{where}: empty signal (shape {data.shape})")
+    return data
+
+
 @dataclass(frozen=True)
 class Signal:
     """A sampled multi-channel recording.
@@ -37,19 +57,7 @@ class Signal:
 
     def __post_init__(self):
         where = self.source or "signal"
-        data = np.asarray(self.data)
-        if data.dtype.kind == "c":
-            raise SignalError(f"{where}: samples must be real numbers, got complex data")
-        try:
-            data = np.array(data, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise SignalError(f"{where}: samples must be numbers, got dtype {np.asarray(self.data).dtype}") from None
-        if data.ndim == 1:
-            data = data[np.newaxis, :]
-        if data.ndim != 2:
-            raise SignalError(f"{where}: data must be (n_channels, n_samples), got shape {data.shape}")
-        if data.shape[0] == 0 or data.shape[1] == 0:
-            raise SignalError(f"{where}: empty signal (shape {data.shape})")
+        data = sample_matrix(self.data, where, copy=True)
         bad = ~np.isfinite(data)
         if bad.any():
             ch, i = np.argwhere(bad)[0]
