@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._deprecation import renamed_arguments
+from .._fields import constant, json_dict
 from ..validation import require_speed
 from ..exceptions import ModelError, ParameterError, VibrolabWarning
 from .comfort import (apply_weighting, comfort_band, crest_factor, mtvv, vibration_dose_value,
@@ -147,30 +148,33 @@ class RideMetrics:
     def comfort_band(self) -> str:
         return comfort_band(self.weighted_rms_acceleration)
 
+    #: JSON key -> attribute (``to_dict`` adds the notes and the frequency-domain twin)
+    JSON_KEYS = {
+        "model": "model",
+        "method": "method",
+        "speed_m_s": "speed",
+        "duration_s": "duration",
+        "road": "road",
+        "comfort_dof": "comfort_dof",
+        "weighting": constant("Wk"),
+        "weighted_rms_acceleration_m_s2": "weighted_rms_acceleration",
+        "vdv_m_s1_75": "vdv",
+        "crest_factor": "crest_factor",
+        "mtvv_m_s2": "mtvv",
+        "comfort_band": "comfort_band",
+        "suspension_travel_rms_m": "suspension_travel_rms",
+        "suspension_travel_peak_m": "suspension_travel_peak",
+        "dynamic_tyre_load_ratio_rms": "dynamic_tyre_load_ratio_rms",
+        "wheel_lift_off": "wheel_lift_off",
+        "lift_off_fraction": "lift_off_fraction",
+        "comfort": "comfort",
+        "suspension": "suspension",
+        "tyres": "tyres",
+        "rotations": "rotations",
+    }
+
     def to_dict(self) -> dict:
-        d = {
-            "model": self.model,
-            "method": self.method,
-            "speed_m_s": self.speed,
-            "duration_s": self.duration,
-            "road": self.road,
-            "comfort_dof": self.comfort_dof,
-            "weighting": "Wk",
-            "weighted_rms_acceleration_m_s2": self.weighted_rms_acceleration,
-            "vdv_m_s1_75": self.vdv,
-            "crest_factor": self.crest_factor,
-            "mtvv_m_s2": self.mtvv,
-            "comfort_band": self.comfort_band,
-            "suspension_travel_rms_m": self.suspension_travel_rms,
-            "suspension_travel_peak_m": self.suspension_travel_peak,
-            "dynamic_tyre_load_ratio_rms": self.dynamic_tyre_load_ratio_rms,
-            "wheel_lift_off": self.wheel_lift_off,
-            "lift_off_fraction": self.lift_off_fraction,
-            "comfort": self.comfort,
-            "suspension": self.suspension,
-            "tyres": self.tyres,
-            "rotations": self.rotations,
-        }
+        d = json_dict(self, self.JSON_KEYS)
         if self.method == "frequency":
             d["notes"] = ("frequency-domain random response: r.m.s. values exact for the road PSD; VDV, peak travel "
                           "and lift-off fraction are Gaussian estimates over duration_s")
