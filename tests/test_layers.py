@@ -43,7 +43,9 @@ MAY_NAME_FLAGS = ("cli", "app")
 RESULT_SUFFIXES = ("Result", "Response", "Metrics", "Estimate", "Fit", "Spectrum", "Spectrogram", "PSD",
                    "Diagnosis", "Features", "Severity", "Frequencies", "Diagram")
 #: Results that are tables (rows of modes, frequencies, samples, findings, sweep points).
-TABLE_RESULTS = ("ModalResult", "FrequencyResponse", "TimeResponse", "RideMetrics", "Diagnosis", "SweepResult")
+TABLE_RESULTS = ("ModalResult", "FrequencyResponse", "TimeResponse", "RideMetrics", "Diagnosis", "SweepResult",
+                 "Spectrum", "PSD", "FRFEstimate", "ModalFit", "StabilisationDiagram", "Features",
+                 "BearingFrequencies", "FaultFrequencies")
 #: Names that match a suffix but are not results, each with the reason.
 NOT_RESULTS = {
     "RandomPSD": "an excitation shape (analysis/excitation.py), an input",
@@ -59,25 +61,9 @@ ALLOWED = {
     # out of io/ (library/ or model/) — owner arch-model, next session
     "physics imports io: vibrolab/vehicle/sweep.py -> vibrolab.io.model_file.load_model": "arch-model",
     "physics imports io: vibrolab/vehicle/sweep.py -> vibrolab.io.model_file.spec_from_system": "arch-model",
-    "result no plot: vibrolab/monitoring/faults.py::BearingFrequencies": "arch-report",
-    "result no plot: vibrolab/monitoring/faults.py::FaultFrequencies": "arch-report",
-    "result no plot: vibrolab/monitoring/severity.py::Severity": "arch-report",
     "result no plot: vibrolab/sdof.py::BaseMotionResponse": "arch-report",
     "result no plot: vibrolab/sdof.py::UnbalanceResponse": "arch-report",
-    "result no plot: vibrolab/vehicle/comfort.py::ComfortMetrics": "arch-report",
-    "result no plot: vibrolab/vehicle/road.py::RoadClassEstimate": "arch-report",
-    "result no summary: vibrolab/applications/shaking_table.py::ResponseSpectrum": "arch-model",
-    "result no summary: vibrolab/applications/shaking_table.py::SpecimenResponse": "arch-model",
-    "result no summary: vibrolab/identify/frf_estimation.py::FRFEstimate": "arch-signal",
-    "result no summary: vibrolab/identify/lscf.py::StabilisationDiagram": "arch-signal",
-    "result no summary: vibrolab/identify/modal_fit.py::ModalFit": "arch-signal",
-    "result no summary: vibrolab/monitoring/envelope.py::EnvelopeSpectrum": "arch-signal",
-    "result no summary: vibrolab/monitoring/faults.py::BearingFrequencies": "arch-signal",
     "result no summary: vibrolab/sdof.py::BaseMotionResponse": "arch-cli",
-    "result no summary: vibrolab/signal/features.py::Features": "arch-signal",
-    "result no summary: vibrolab/signal/psd.py::PSD": "arch-signal",
-    "result no summary: vibrolab/signal/psd.py::Spectrogram": "arch-signal",
-    "result no summary: vibrolab/signal/spectrum.py::Spectrum": "arch-signal",
 }
 
 

@@ -141,6 +141,19 @@ class ResponseSpectrum:
 
         return plot_response_spectrum(self, ax=ax, **style)
 
+    def summary(self) -> str:
+        """The PGA and, per damping ratio, the period of the largest S_a, S_a there and S_a/PGA."""
+        from .._text import fmt, text_table
+
+        rows = []
+        for i, zeta in enumerate(self.damping_ratios):
+            j = int(np.argmax(self.spectral_acceleration_m_s2[i]))
+            sa = float(self.spectral_acceleration_m_s2[i, j])
+            rows.append([f"{zeta:.0%}", fmt(float(self.periods_s[j])), fmt(sa),
+                         fmt(sa / self.peak_ground_acceleration_m_s2 if self.peak_ground_acceleration_m_s2 else None)])
+        return (f"PGA {self.peak_ground_acceleration_m_s2:.4g} m/s²\n"
+                + text_table(rows, headers=["damping", "peak at T (s)", "S_a max (m/s²)", "S_a/PGA"]))
+
 
 def synthetic_accelerogram(duration: float, fs: float, *, pga: float = 3.0, ground_frequency_hz: float = 2.5,
                            ground_damping: float = 0.6, seed: int = 0) -> np.ndarray:
@@ -234,3 +247,14 @@ class SpecimenResponse:
         from ..plotting.applications import plot_specimen_response
 
         return plot_specimen_response(self, ax=ax, **style)
+
+    def summary(self) -> str:
+        """Per specimen dof the peak displacement relative to the table and the peak absolute
+        acceleration; the table's peak displacement."""
+        from .._text import fmt, text_table
+
+        d = self.to_dict()
+        rows = [[dof, fmt(x), fmt(a)] for dof, x, a in zip(d["dofs"], d["peak_relative_displacement_m"],
+                                                           d["peak_absolute_acceleration_m_s2"])]
+        return (text_table(rows, headers=["specimen dof", "peak rel. displacement (m)", "peak abs. acceleration (m/s²)"])
+                + f"\ntable {self.table}: peak displacement {fmt(d['peak_table_displacement_m'], 'm')}")

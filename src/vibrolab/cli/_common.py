@@ -8,6 +8,7 @@ import sys
 
 import click
 
+from .._text import fmt, text_table  # noqa: F401  (fmt: re-exported for the commands)
 from ..exceptions import UnitError
 from ..units import parse_quantity
 
@@ -67,30 +68,11 @@ def emit_json(obj) -> None:
 
 
 def emit_table(rows, headers=None, *, file=None) -> None:
-    """Print an aligned plain-text table; ``rows`` are sequences of already formatted cells."""
-    rows = [[str(c) for c in r] for r in rows]
-    if headers:
-        rows = [list(map(str, headers))] + rows
-    if not rows:
-        return
-    widths = [max(len(r[i]) for r in rows if i < len(r)) for i in range(max(map(len, rows)))]
-    out = file or sys.stdout
-    for j, r in enumerate(rows):
-        line = "  ".join(c.ljust(widths[i]) if i == 0 else c.rjust(widths[i]) for i, c in enumerate(r))
-        click.echo(line.rstrip(), file=out)
-        if headers and j == 0:
-            click.echo("  ".join("-" * w for w in widths), file=out)
-
-
-def fmt(value, unit: str = "", digits: int = 5) -> str:
-    """Format a number for human tables: 4-5 significant digits, '–' for None/NaN."""
-    if value is None:
-        return "–"
-    if isinstance(value, float) and not math.isfinite(value):
-        return "inf" if value == math.inf else "–"
-    if isinstance(value, (int,)) and not isinstance(value, bool):
-        return f"{value} {unit}".strip()
-    return f"{value:.{digits}g} {unit}".strip()
+    """Print an aligned plain-text table (:func:`vibrolab._text.text_table`); ``rows`` are
+    sequences of already formatted cells."""
+    text = text_table(rows, headers)
+    if text:
+        click.echo(text, file=file or sys.stdout)
 
 
 def parse_set_options(items) -> dict[str, str]:

@@ -243,16 +243,7 @@ def shaking_table(model, set_items, record, fs, channel, record_units, synthetic
     if as_json:
         emit_json(out)
         return
-    click.echo(f"input: {source}; PGA {spec.peak_ground_acceleration_m_s2:.4g} m/s²")
-    rows = []
-    for i, zeta in enumerate(spec.damping_ratios):
-        j = int(np.argmax(spec.spectral_acceleration_m_s2[i]))
-        rows.append([f"{zeta:.0%}", fmt(spec.periods_s[j]), fmt(spec.spectral_acceleration_m_s2[i, j]),
-                     fmt(spec.spectral_acceleration_m_s2[i, j] / spec.peak_ground_acceleration_m_s2)])
-    emit_table(rows, headers=["damping", "peak at T (s)", "S_a max (m/s²)", "S_a/PGA"])
-    if "specimen" in out:
-        sp = out["specimen"]
-        emit_table([[d, fmt(x), fmt(aa)] for d, x, aa in zip(sp["dofs"], sp["peak_relative_displacement_m"],
-                                                          sp["peak_absolute_acceleration_m_s2"])],
-                   headers=["specimen dof", "peak rel. displacement (m)", "peak abs. acceleration (m/s²)"])
+    click.echo(f"input: {source}; " + spec.summary())
+    if res is not None:
+        click.echo(res.summary())
     _echo_defaults(SHAKING_TABLE_DEFAULTS)

@@ -6,7 +6,7 @@ import warnings
 
 import click
 
-from ._common import emit_json, emit_table, fmt, quantity_option
+from ._common import emit_json, quantity_option
 
 
 def _echo_warnings(caught) -> None:
@@ -92,18 +92,7 @@ def faults(machine, bearings, gears, speed, as_json):
     if as_json:
         emit_json(ff.to_dict())
         return
-    click.echo(f"Fault frequencies of {ff.machine}")
-    for name, s in ff.shafts.items():
-        click.echo(f"shaft {name}: {fmt(s['speed_hz'], 'Hz')} ({fmt(s['speed_rpm'], 'rpm')})")
-    if ff.bearings:
-        click.echo("")
-        emit_table(
-            [[n, b.get("designation") or "–", fmt(b["bpfo_hz"]), fmt(b["bpfi_hz"]), fmt(b["bsf_hz"]), fmt(b["two_bsf_hz"]), fmt(b["ftf_hz"])]
-             for n, b in ff.bearings.items()],
-            headers=["bearing", "designation", "BPFO Hz", "BPFI Hz", "BSF Hz", "2xBSF Hz", "FTF Hz"],
-        )
-    click.echo("")
-    emit_table([[ln.name, fmt(ln.frequency_hz), ln.formula] for ln in ff.lines], headers=["line", "Hz", "formula"])
+    click.echo(ff.summary())
 
 
 def _parse_band(text):

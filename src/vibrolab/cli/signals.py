@@ -82,7 +82,6 @@ def spectrum(file, channel, fs, kind, window, scaling, segment, overlap, nfft, f
                "scaling": scaling, "window": res.window, "resolution_hz": res.resolution_hz,
                "n_averages": res.n_averages, "peaks": [{"frequency_hz": p.frequency_hz, "amplitude": p.amplitude}
                                                        for p in peaks]}
-        head = f"{scaling} amplitude spectrum"
     elif kind == "psd":
         from ..signal.psd import psd
 
@@ -97,7 +96,6 @@ def spectrum(file, channel, fs, kind, window, scaling, segment, overlap, nfft, f
                "window": res.window, "resolution_hz": res.resolution_hz, "n_averages": res.n_averages,
                "rms": float(res.rms()[0]),
                "peaks": [{"frequency_hz": q.frequency_hz, "amplitude": q.amplitude} for q in peaks]}
-        head = "Welch PSD"
     else:
         from ..signal.psd import spectrogram
 
@@ -111,7 +109,6 @@ def spectrum(file, channel, fs, kind, window, scaling, segment, overlap, nfft, f
                "frequency_hz": f[:hi], "time_s": res.time_s, "psd": res.psd[:hi], "units": res.units,
                "window": res.window, "n_per_segment": res.n_per_segment,
                "peaks": [{"frequency_hz": q.frequency_hz, "amplitude": q.amplitude} for q in peaks]}
-        head = "spectrogram (peaks of the time-averaged PSD)"
     if plot_path:
         fig = res.plot(**({"fmax": fmax} if fmax else {}))
         _save_plot(fig, plot_path)
@@ -121,11 +118,7 @@ def spectrum(file, channel, fs, kind, window, scaling, segment, overlap, nfft, f
         return
     click.echo(f"{file}: channel {sig.channels[0]}{note}, fs = {fmt(sig.fs, 'Hz')}, "
                f"{sig.n_samples} samples ({fmt(sig.duration, 's')}), units {sig.units[0]}")
-    click.echo(f"{head}, {out['window']} window" + (f", Δf = {fmt(out['resolution_hz'], 'Hz')}" if "resolution_hz" in out else ""))
-    if kind == "psd":
-        click.echo(f"overall RMS from the PSD: {fmt(out['rms'])} {sig.units[0]}")
-    emit_table([(fmt(p["frequency_hz"], "Hz", 6), fmt(p["amplitude"])) for p in out["peaks"]],
-               headers=["peak frequency", "amplitude" if kind == "amplitude" else "PSD"])
+    click.echo(res.summary(n_peaks, fmax=fmax))
     if plot_path:
         click.echo(f"plot written to {plot_path}")
 
@@ -154,10 +147,7 @@ def features(file, channel, fs, variable, units, as_json):
     if as_json:
         emit_json(out)
         return
-    click.echo(f"{file}: fs = {fmt(sig.fs, 'Hz')}, {sig.n_samples} samples ({fmt(sig.duration, 's')})")
-    emit_table([(c["channel"], c["units"], fmt(c["rms"]), fmt(c["peak"]), fmt(c["peak_to_peak"]),
-                 fmt(c["crest_factor"]), fmt(c["kurtosis"]), fmt(c["skewness"])) for c in out["channels"]],
-               headers=["channel", "units", "rms", "peak", "peak-to-peak", "crest factor", "kurtosis", "skewness"])
+    click.echo(f"{file}: " + res.summary())
 
 
 # -------------------------------------------------------------------------------- frf-estimate
@@ -229,18 +219,7 @@ def frf_estimate(files, force_ch, response_ch, estimator, force_window, response
     if as_json:
         emit_json(out)
         return
-    from ..identify.peaks import find_frf_peaks
-
-    f = res.frequency_hz[sel]
-    peaks = find_frf_peaks(f[1:], res.frf[0][sel][1:], 6)
-    click.echo(f"{res.estimator} from {res.n_averages} average(s) of {len(files)} file(s), fs = {fmt(res.fs, 'Hz')}, "
-               f"Δf = {fmt(f[1] - f[0], 'Hz')}; windows: force {res.force_window}, response {res.response_window}")
-    rows = []
-    for fp in peaks:
-        k = int(np.argmin(np.abs(res.frequency_hz - fp)))
-        rows.append((fmt(fp, "Hz", 6), fmt(abs(res.frf[0][k])), fmt(res.coherence[0][k], digits=4)))
-    emit_table(rows, headers=["resonance peak", "|H|", "coherence"])
-    click.echo(f"mean coherence: {fmt(float(np.mean(res.coherence[0][sel])), digits=4)}")
+    click.echo(f"{len(files)} file(s): " + res.summary(fmax=fmax))
     if plot_path:
         click.echo(f"plot written to {plot_path}")
 
@@ -334,13 +313,10 @@ def identify(files, decay_flag, frf_flag, n_modes, method, fmin, fmax, max_order
         f, H = table
         source = (f, H)
         ftype = frf_type or "receptance"
-        window_note = ""
     else:
         est = _estimate(files, force_ch, response_ch, estimator, force_window, response_window, segment,
                         frf_type or "accelerance", fs)
         source, f, H, ftype = est, None, None, est.frf_type
-        window_note = (f"; exponential window decay {fmt(est.window_decay_rate, '1/s')} removed from damping"
-                       if est.window_decay_rate else "")
     if method == "lscf":
         from ..identify.lscf import LSCF
 
@@ -371,11 +347,7 @@ def identify(files, decay_flag, frf_flag, n_modes, method, fmin, fmax, max_order
     if as_json:
         emit_json(out)
         return
-    lo, hi = fit.frequency_range_hz
-    click.echo(f"{fit.method} on {ftype} FRF, band {fmt(lo, 'Hz')} – {fmt(hi, 'Hz')}{window_note}")
-    emit_table([(str(i + 1), fmt(fn, "Hz", 6), fmt(z, digits=4)) for i, (fn, z) in
-                enumerate(zip(fit.natural_frequencies_hz, fit.damping_ratios))],
-               headers=["mode", "natural frequency", "damping ratio"])
+    click.echo(fit.summary())
     for note in out["notes"]:
         click.echo(f"note: {note}")
     if plot_path:

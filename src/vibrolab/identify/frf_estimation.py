@@ -107,6 +107,43 @@ class FRFEstimate:
 
         return plot_frf(self, ax=ax, model=model, **kwargs)
 
+    def summary(self, *, fmax: float | None = None, n_peaks: int = 6) -> str:
+        """Estimator, averages, resolution and windows; the resonance peaks (|H| and coherence)
+        and the mean coherence of each response up to ``fmax`` Hz."""
+        from .._text import fmt, text_table
+        from .frf_peaks import find_frf_peaks
+
+        f = self.frequency_hz
+        sel = np.ones(f.shape, bool) if fmax is None else f <= fmax
+        fs = f[sel]
+        lines = [f"{self.estimator} from {self.n_averages} average(s), fs = {fmt(self.fs, 'Hz')}, "
+                 f"Δf = {fmt(float(fs[1] - fs[0]) if fs.size > 1 else None, 'Hz')}; windows: force {self.force_window}, "
+                 f"response {self.response_window}"]
+        rows = []
+        for i, ch in enumerate(self.response_channels):
+            try:
+                peaks = find_frf_peaks(fs[1:], self.frf[i][sel][1:], n_peaks) if fs.size > 4 else []
+            except SignalError:
+                peaks = []
+            for fp in peaks:
+                k = int(np.argmin(np.abs(f - fp)))
+                rows.append((ch, fmt(fp, "Hz", 6), fmt(abs(self.frf[i][k]), self.units[i].replace("unknown", "")), fmt(self.coherence[i][k], digits=4)))
+        lines.append(text_table(rows, headers=["response", "resonance peak", "|H|", "coherence"]) or "no resonance peaks")
+        lines += [f"mean coherence ({ch}): {fmt(float(np.mean(self.coherence[i][sel])), digits=4)}"
+                  for i, ch in enumerate(self.response_channels)]
+        return "\n".join(lines)
+
+    def to_dataframe(self):
+        """One row per line (index ``frequency_hz``): the complex FRF of each response as
+        ``"<response>/<force>"`` and its coherence as ``"coherence.<response>"``."""
+        import pandas as pd
+
+        cols = {}
+        for i, ch in enumerate(self.response_channels):
+            cols[f"{ch}/{self.force_channel}"] = self.frf[i]
+            cols[f"coherence.{ch}"] = self.coherence[i]
+        return pd.DataFrame(cols, index=pd.Index(self.frequency_hz, name="frequency_hz"))
+
 
 def _stack(records, what):
     """A 1-D record or a list/2-D array of hits → (n_hits, n) float array."""

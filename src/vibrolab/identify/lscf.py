@@ -62,6 +62,36 @@ class StabilisationDiagram:
 
         return plot_stabilisation(self, ax=ax, **kwargs)
 
+    def summary(self) -> str:
+        """Orders, pole counts and the stable poles of the highest order (Hz, ζ)."""
+        from .._text import fmt, text_table
+
+        if not self.orders:
+            return "stabilisation diagram: no model orders"
+        n = sum(int(np.size(f)) for f in self.frequencies_hz)
+        n_stable = sum(int(np.count_nonzero(s)) for s in self.stable)
+        head = (f"stabilisation diagram: orders {min(self.orders)}–{max(self.orders)} ({len(self.orders)} orders), "
+                f"{n} poles, {n_stable} stable in frequency and damping")
+        with_stable = [i for i, s in enumerate(self.stable) if np.any(s)]  # the highest order with stable poles
+        k = max(with_stable or range(len(self.orders)), key=lambda i: self.orders[i])
+        s = np.asarray(self.stable[k], bool)
+        rows = [(fmt(float(fn), "Hz", 6), fmt(float(z), digits=4)) for fn, z in
+                zip(np.asarray(self.frequencies_hz[k])[s], np.asarray(self.damping_ratios[k])[s])]
+        return "\n".join([head, f"stable poles at order {self.orders[k]}:",
+                          text_table(rows, headers=["frequency", "damping ratio"]) or "none"])
+
+    def to_dataframe(self):
+        """One row per pole: ``order``, ``frequency_hz``, ``damping_ratio``, ``stable``."""
+        import pandas as pd
+
+        sizes = [int(np.size(f)) for f in self.frequencies_hz]
+        cat = (lambda arrs, dtype: np.concatenate([np.asarray(a, dtype).ravel() for a in arrs])
+               if arrs else np.zeros(0, dtype))
+        return pd.DataFrame({"order": np.repeat(np.asarray(self.orders, int), sizes),
+                             "frequency_hz": cat(self.frequencies_hz, float),
+                             "damping_ratio": cat(self.damping_ratios, float),
+                             "stable": cat(self.stable, bool)})
+
 
 class LSCF:
     """LSCF modal identification (options here; data in :meth:`fit`).

@@ -209,3 +209,27 @@ class ModalFit:
         from ..plotting.signals import plot_modal_fit
 
         return plot_modal_fit(self, ax=ax, **kwargs)
+
+    def summary(self) -> str:
+        """Method, FRF type and band, and one row per mode: natural frequency (Hz), damping ratio."""
+        from .._text import fmt, text_table
+
+        lo, hi = self.frequency_range_hz
+        note = (f"; exponential window decay {fmt(self.window_decay_rate, '1/s')} removed from damping"
+                if self.window_decay_rate else "")
+        head = f"{self.method} on {self.frf_type} FRF, band {fmt(lo, 'Hz')} – {fmt(hi, 'Hz')}{note}"
+        rows = [(str(i + 1), fmt(float(fn), "Hz", 6), fmt(float(z), digits=4))
+                for i, (fn, z) in enumerate(zip(self.natural_frequencies_hz, self.damping_ratios))]
+        return head + "\n" + (text_table(rows, headers=["mode", "natural frequency", "damping ratio"]) or "no modes")
+
+    def to_dataframe(self):
+        """One row per mode (index ``mode``, from 1): ``natural_frequency_hz``, ``damping_ratio``
+        and the real mode shape (unit largest magnitude) per output as ``shape.<output>``."""
+        import pandas as pd
+
+        shapes = self.mode_shapes
+        names = self.output_names or tuple(str(i) for i in range(shapes.shape[0]))
+        cols = {"natural_frequency_hz": np.asarray(self.natural_frequencies_hz, dtype=float),
+                "damping_ratio": np.asarray(self.damping_ratios, dtype=float),
+                **{f"shape.{n}": shapes[i] for i, n in enumerate(names)}}
+        return pd.DataFrame(cols, index=pd.Index(np.arange(1, self.n_modes + 1), name="mode"))

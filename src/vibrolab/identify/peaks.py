@@ -15,22 +15,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import SignalError
+from .frf_peaks import find_frf_peaks
 from .modal_fit import FRF_POWER, ModalFit, frf_input, modal_from_poles, poles_from
 
 __all__ = ["find_frf_peaks", "identify_peaks"]
-
-
-def find_frf_peaks(frequency_hz, H, n_modes, *, min_prominence=0.02, min_separation_hz=None):
-    from scipy.signal import find_peaks
-
-    mag = np.abs(np.atleast_2d(H)).max(axis=0)
-    df = frequency_hz[1] - frequency_hz[0]
-    dist = 3 if min_separation_hz is None else max(1, int(round(min_separation_hz / df)))
-    idx, props = find_peaks(mag, prominence=min_prominence * mag.max(), distance=dist)
-    if idx.size == 0:
-        raise SignalError("no resonance peaks found in the FRF band")
-    order = np.argsort(props["prominences"])[::-1][:n_modes]
-    return np.sort(frequency_hz[idx[order]])
 
 
 def identify_peaks(frf, frequency_hz=None, *, n_modes=3, method="sdof", fmin=None, fmax=None, frf_type=None,

@@ -225,6 +225,18 @@ class EnvelopeSpectrum:
 
         return plot_envelope_spectrum(self, ax=ax, **kwargs)
 
+    def summary(self, n_peaks: int = 5) -> str:
+        """Band and its source, pre-whitening, resolution and the ``n_peaks`` largest lines (Hz,
+        squared-envelope amplitude in signal units²)."""
+        from .._text import fmt, text_table
+        from ..signal.spectrum import largest_peaks
+
+        lo, hi = self.band_hz
+        head = (f"squared-envelope spectrum, band {fmt(lo, 'Hz')} – {fmt(hi, 'Hz')} ({self.band_source}), "
+                f"{'pre-whitened' if self.prewhitened else 'not pre-whitened'}, Δf = {fmt(self.resolution_hz, 'Hz')}")
+        rows = [(fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude)) for p in largest_peaks(self.frequency_hz, self.amplitude, n_peaks)]
+        return head + "\n" + text_table(rows, headers=["line", "amplitude (units²)"])
+
 
 def envelope_spectrum(
     x,

@@ -73,6 +73,33 @@ class BearingFrequencies:
             **self.orders(),
         }
 
+    def _rows(self):
+        return (("FTF", self.ftf_hz), ("BSF", self.bsf_hz), ("2xBSF", self.two_bsf_hz), ("BPFO", self.bpfo_hz),
+                ("BPFI", self.bpfi_hz))
+
+    def summary(self) -> str:
+        """Shaft speed and each defect frequency in Hz and as an order of the shaft speed."""
+        from .._text import fmt, text_table
+
+        rows = [(name, fmt(f, "Hz"), fmt(f / self.shaft_hz)) for name, f in self._rows()]
+        return (f"bearing defect frequencies at shaft speed {fmt(self.shaft_hz, 'Hz')} ({fmt(self.shaft_hz * 60.0, 'rpm')})\n"
+                + text_table(rows, headers=["line", "frequency", "order"]))
+
+    def plot(self, ax=None, **style):
+        """The defect frequencies as lines on a frequency axis (``spectrum=`` draws one behind;
+        :func:`vibrolab.plotting.monitoring.plot_bearing_frequencies`); returns the Figure."""
+        from ..plotting.monitoring import plot_bearing_frequencies
+
+        return plot_bearing_frequencies(self, ax=ax, **style)
+
+    def to_dataframe(self):
+        """One row per line (index ``line``: FTF, BSF, 2xBSF, BPFO, BPFI): ``frequency_hz``, ``order``."""
+        import pandas as pd
+
+        rows = self._rows()
+        return pd.DataFrame({"frequency_hz": [f for _, f in rows], "order": [f / self.shaft_hz for _, f in rows]},
+                            index=pd.Index([n for n, _ in rows], name="line"))
+
 
 def bearing_frequencies(bearing: Bearing, shaft_hz: float) -> BearingFrequencies:
     """BPFO, BPFI, BSF, FTF of ``bearing`` with the inner ring at ``shaft_hz`` (Hz).
@@ -141,9 +168,32 @@ class FaultFrequencies:
         }
 
     def summary(self) -> str:
-        w = max((len(ln.name) for ln in self.lines), default=4)
-        rows = [f"{ln.name.ljust(w)}  {ln.frequency_hz:10.4f} Hz  {ln.formula}" for ln in self.lines]
-        return "\n".join([f"Fault frequencies of {self.machine}"] + rows)
+        """Shaft speeds, the bearings' defect frequencies (Hz) and every line with its formula."""
+        from .._text import fmt, text_table
+
+        out = [f"Fault frequencies of {self.machine}"]
+        out += [f"shaft {name}: {fmt(s['speed_hz'], 'Hz')} ({fmt(s['speed_rpm'], 'rpm')})" for name, s in self.shafts.items()]
+        if self.bearings:
+            out += ["", text_table(
+                [[n, b.get("designation") or "–", fmt(b["bpfo_hz"]), fmt(b["bpfi_hz"]), fmt(b["bsf_hz"]), fmt(b["two_bsf_hz"]),
+                  fmt(b["ftf_hz"])] for n, b in self.bearings.items()],
+                headers=["bearing", "designation", "BPFO Hz", "BPFI Hz", "BSF Hz", "2xBSF Hz", "FTF Hz"])]
+        out += ["", text_table([[ln.name, fmt(ln.frequency_hz), ln.formula] for ln in self.lines], headers=["line", "Hz", "formula"])]
+        return "\n".join(out)
+
+    def plot(self, ax=None, **style):
+        """Every line on a frequency axis, coloured by family (``spectrum=``, ``kinds=``;
+        :func:`vibrolab.plotting.monitoring.plot_fault_frequencies`); returns the Figure."""
+        from ..plotting.monitoring import plot_fault_frequencies
+
+        return plot_fault_frequencies(self, ax=ax, **style)
+
+    def to_dataframe(self):
+        """One row per line, lowest frequency first: ``name``, ``component``, ``kind``,
+        ``frequency_hz``, ``formula``."""
+        import pandas as pd
+
+        return pd.DataFrame([ln.to_dict() for ln in self.lines], columns=["name", "component", "kind", "frequency_hz", "formula"])
 
 
 def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int = 2) -> FaultFrequencies:

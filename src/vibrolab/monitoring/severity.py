@@ -87,6 +87,13 @@ class Severity:
             f"C/D {self.boundaries_mm_s[2]:g} mm/s{flag}"
         )
 
+    def plot(self, ax=None, **style):
+        """The zones A–D as a bar with the measured velocity marked
+        (:func:`vibrolab.plotting.standards.plot_severity`); returns the Figure."""
+        from ..plotting.standards import plot_severity
+
+        return plot_severity(self, ax=ax, **style)
+
 
 _G_NAMES = {"g", "gn", "g0", "g_0", "g_n", "g-force", "gee", "standard_gravity"}
 

@@ -50,6 +50,11 @@ _FUNCTIONS = {
     "plot_stabilisation": "signals",
     "plot_envelope_spectrum": "monitoring",
     "plot_diagnosis": "monitoring",
+    "plot_bearing_frequencies": "monitoring",
+    "plot_fault_frequencies": "monitoring",
+    "plot_severity": "standards",
+    "plot_comfort_metrics": "standards",
+    "plot_road_class": "standards",
 }
 
 __all__ = ["DPI", "save_figure", "new_figure", "figure_of", *_FUNCTIONS]

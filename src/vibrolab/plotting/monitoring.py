@@ -98,7 +98,7 @@ def plot_envelope_spectrum(envelope, ax=None, *, lines=(), findings=(), fmax=Non
     ax.set_ylabel(f"squared envelope ({units}²)")
     ax.set_title(f"Squared-envelope spectrum, band {lo:.0f}–{hi:.0f} Hz ({envelope.band_source})", fontsize=10)
     ax.grid(alpha=0.3)
-    return ax
+    return fig
 
 
 def plot_spectrum(frequency_hz, amplitude, ax=None, *, lines=(), findings=(), fmax=None, units="g", log=True):
@@ -182,3 +182,58 @@ def plot_multichannel_diagnosis(result, fig=None, *, envelope_fmax=None):
                      fontsize=10)
     fig.suptitle(f"{(result.channels[0].source or 'recording').rsplit('/', 1)[-1]}: {result.verdict}", fontsize=11)
     return fig
+
+
+def _spectrum_arrays(spectrum, channel=0):
+    """(frequency_hz, amplitude) of a Spectrum / EnvelopeSpectrum / PSD-like result or a pair."""
+    if hasattr(spectrum, "frequency_hz"):
+        amp = getattr(spectrum, "amplitude", None)
+        amp = getattr(spectrum, "psd", None) if amp is None else amp
+        amp = np.asarray(amp)
+        return np.asarray(spectrum.frequency_hz), (amp[channel] if amp.ndim == 2 else amp)
+    f, a = spectrum
+    return np.asarray(f, dtype=float), np.asarray(a, dtype=float)
+
+
+def _line_plot(lines, ax, *, spectrum, fmax, harmonics, title, channel=0, **style):
+    """Shared body of the fault-line plots: the spectrum behind (if any), dashed markers."""
+    from .text import plain
+
+    fig, ax = _new_axes(ax)
+    lines = [(plain(name), f, kind) for name, f, kind in lines]
+    top = max((f for _, f, _ in lines), default=1.0)
+    if spectrum is not None:
+        f, a = _spectrum_arrays(spectrum, channel)
+        fmax = f[-1] if fmax is None else fmax
+        keep = f <= fmax
+        ax.plot(f[keep], a[keep], **{"color": "black", "lw": 0.7, "zorder": 2, **style})
+        ax.set_ylabel("amplitude")
+    else:
+        fmax = 1.1 * harmonics * top if fmax is None else fmax
+        ax.set_yticks([])
+    _markers(ax, lines, fmax, harmonics=harmonics)
+    ax.set_xlim(0, fmax)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def plot_bearing_frequencies(frequencies, *, ax=None, spectrum=None, harmonics: int = 3, fmax=None, channel=0, **style):
+    """A bearing's defect frequencies — shaft 1×, FTF, BSF, 2×BSF, BPFO, BPFI — and their
+    ``harmonics`` as labelled dashed lines on a frequency axis, over ``spectrum`` (a Spectrum,
+    EnvelopeSpectrum or ``(frequency_hz, amplitude)``) when given.  Returns the Figure."""
+    bf = frequencies
+    lines = [("1x", bf.shaft_hz, "shaft"), ("FTF", bf.ftf_hz, "bearing_cage"), ("BSF", bf.bsf_hz, "bearing_rolling_element"),
+             ("2xBSF", bf.two_bsf_hz, "bearing_rolling_element"), ("BPFO", bf.bpfo_hz, "bearing_outer_race"),
+             ("BPFI", bf.bpfi_hz, "bearing_inner_race")]
+    return _line_plot(lines, ax, spectrum=spectrum, fmax=fmax, harmonics=harmonics, channel=channel,
+                      title=f"Bearing defect frequencies at {bf.shaft_hz:.4g} Hz shaft speed", **style)
+
+
+def plot_fault_frequencies(frequencies, *, ax=None, spectrum=None, kinds=None, fmax=None, channel=0, **style):
+    """Every forcing frequency of a machine (a FaultFrequencies; only ``kinds`` if given) as a
+    labelled dashed line, coloured by family, over ``spectrum`` when given.  Returns the Figure."""
+    lines = [(ln.name, ln.frequency_hz, ln.kind) for ln in frequencies.lines if kinds is None or ln.kind in kinds]
+    return _line_plot(lines, ax, spectrum=spectrum, fmax=fmax, harmonics=1, channel=channel,
+                      title=f"Fault frequencies of {frequencies.machine}", **style)

@@ -7,16 +7,11 @@ from __future__ import annotations
 import numpy as np
 
 
-def _figure(nrows=1, ncols=1, **kw):
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(nrows, ncols, squeeze=False, **kw)
-    return fig, axes
-
-
 def _ax(ax, figsize=(8, 4.2)):
     if ax is None:
-        fig, axes = _figure(1, 1, figsize=figsize, constrained_layout=True)
+        from . import new_figure
+
+        fig, axes = new_figure(figsize=figsize)  # pyplot-free: nothing leaks (plotting contract)
         return fig, axes[0, 0]
     return ax.figure, ax
 
@@ -113,11 +108,10 @@ def plot_frf(est, ax=None, *, model=None, output: int = 0, fmin=None, fmax=None)
         sel &= f <= fmax
     sel &= f > 0
     if ax is None:
-        import matplotlib.pyplot as plt
+        from . import new_figure
 
-        fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True, constrained_layout=True,
-                                 gridspec_kw={"height_ratios": [3, 1.4, 1]})
-        ax_m, ax_p, ax_c = axes
+        fig, axes = new_figure(3, 1, figsize=(9, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 1.4, 1]})
+        ax_m, ax_p, ax_c = axes[:, 0]
     else:
         fig, ax_m, ax_p, ax_c = ax.figure, ax, None, None
     label = getattr(est, "estimator", "measured")

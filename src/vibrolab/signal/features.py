@@ -106,6 +106,25 @@ class Features:
 
         return plot_features(self, ax=ax, **kwargs)
 
+    def summary(self) -> str:
+        """Record length and one row per channel: r.m.s., peak, peak-to-peak (channel units),
+        crest factor, kurtosis, skewness."""
+        from .._text import fmt, text_table
+
+        head = f"fs = {fmt(self.fs, 'Hz')}, {self.n_samples} samples ({fmt(self.n_samples / self.fs, 's')})"
+        rows = [(c, u, fmt(float(self.rms[i])), fmt(float(self.peak[i])), fmt(float(self.peak_to_peak[i])),
+                 fmt(float(self.crest_factor[i])), fmt(float(self.kurtosis[i])), fmt(float(self.skewness[i])))
+                for i, (c, u) in enumerate(zip(self.channels, self.units))]
+        return head + "\n" + text_table(rows, headers=["channel", "units", "rms", "peak", "peak-to-peak", "crest factor",
+                                                       "kurtosis", "skewness"])
+
+    def to_dataframe(self):
+        """One row per channel (index ``channel``): ``units`` and every feature of :attr:`NAMES`."""
+        import pandas as pd
+
+        cols = {"units": list(self.units), **{k: np.asarray(getattr(self, k), dtype=float) for k in self.NAMES}}
+        return pd.DataFrame(cols, index=pd.Index(list(self.channels), name="channel"))
+
 
 def features(x, fs=None, *, channels=None, units=None) -> Features:
     """All features of every channel of ``x`` (Signal, or array + fs)."""

@@ -79,6 +79,37 @@ class PSD:
 
         return plot_psd(self, ax=ax, **kwargs)
 
+    def summary(self, n_peaks: int = 5, *, fmax: float | None = None) -> str:
+        """Window, resolution, overall r.m.s. (density scaling) and the ``n_peaks`` largest PSD
+        lines of each channel (up to ``fmax`` Hz, on the bins)."""
+        from .._text import fmt, text_table
+        from .spectrum import largest_peaks
+
+        lines = [f"Welch PSD ({self.scaling}), {self.window} window, Δf = {fmt(self.resolution_hz, 'Hz')}, "
+                 f"{self.n_averages} average(s), fs = {fmt(self.fs, 'Hz')}"]
+        if self.scaling == "density":
+            lines += [f"overall RMS from the PSD: {fmt(float(r))} {_signal_unit(u)} ({c})"
+                      for c, u, r in zip(self.channels, self.units, self.rms())]
+        rows = [(c, fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude, self.units[k]))
+                for k, c in enumerate(self.channels) for p in largest_peaks(self.frequency_hz, self.psd[k], n_peaks, fmax=fmax)]
+        lines.append(text_table(rows, headers=["channel", "peak frequency", "PSD"]))
+        return "\n".join(lines).rstrip()
+
+    def to_dataframe(self):
+        """One row per line (index ``frequency_hz``), one PSD column per channel."""
+        import pandas as pd
+
+        df = pd.DataFrame({c: self.psd[k] for k, c in enumerate(self.channels)},
+                          index=pd.Index(self.frequency_hz, name="frequency_hz"))
+        df.attrs["units"] = dict(zip(self.channels, self.units))
+        return df
+
+
+def _signal_unit(psd_unit: str) -> str:
+    """The record's unit back from a PSD unit made by :func:`_psd_units` ("(m/s^2)^2/Hz" → "m/s^2")."""
+    base = psd_unit.removesuffix("/Hz").removesuffix("^2")
+    return base[1:-1] if base.startswith("(") and base.endswith(")") else base
+
 
 def _psd_units(units, scaling):
     out = []
@@ -171,6 +202,20 @@ class Spectrogram:
         from ..plotting.signals import plot_spectrogram
 
         return plot_spectrogram(self, ax=ax, **kwargs)
+
+    def summary(self, n_peaks: int = 5, *, fmax: float | None = None) -> str:
+        """Segments, time span and the ``n_peaks`` largest lines of the time-averaged PSD."""
+        from .._text import fmt, text_table
+        from .spectrum import largest_peaks
+
+        t, f = self.time_s, self.frequency_hz
+        head = (f"spectrogram of {self.channel}: {self.n_per_segment}-sample {self.window} segments, "
+                f"{t.size} time(s) {fmt(float(t[0]) if t.size else None, 's')} – {fmt(float(t[-1]) if t.size else None, 's')}, "
+                f"Δf = {fmt(float(f[1] - f[0]) if f.size > 1 else None, 'Hz')}, fs = {fmt(self.fs, 'Hz')}")
+        mean = self.psd.mean(axis=1) if self.psd.size else np.zeros(f.size)
+        rows = [(fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude, self.units)) for p in largest_peaks(f, mean, n_peaks, fmax=fmax)]
+        return "\n".join([head, "peaks of the time-averaged PSD:",
+                          text_table(rows, headers=["peak frequency", "mean PSD"])]).rstrip()
 
 
 def spectrogram(x, fs=None, *, channel=None, window="hann", n_per_segment=None, overlap=0.75) -> Spectrogram:

@@ -103,6 +103,25 @@ class Spectrum:
 
         return plot_spectrum(self, ax=ax, **kwargs)
 
+    def summary(self, n_peaks: int = 5, *, fmax: float | None = None) -> str:
+        """Kind, window, resolution and the ``n_peaks`` largest peaks of each channel (up to ``fmax`` Hz)."""
+        from .._text import fmt, text_table
+
+        head = (f"{self.scaling} amplitude spectrum, {self.window} window, Δf = {fmt(self.resolution_hz, 'Hz')}, "
+                f"{self.n_averages} average(s), fs = {fmt(self.fs, 'Hz')}")
+        rows = [(self.channels[k], fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude, self.units[k]))
+                for k in range(len(self.channels)) for p in self.peaks(n_peaks, channel=k, fmax=fmax)]
+        return "\n".join([head, text_table(rows, headers=["channel", "peak frequency", "amplitude"])]).rstrip()
+
+    def to_dataframe(self):
+        """One row per line (index ``frequency_hz``), one amplitude column per channel."""
+        import pandas as pd
+
+        df = pd.DataFrame({c: self.amplitude[k] for k, c in enumerate(self.channels)},
+                          index=pd.Index(self.frequency_hz, name="frequency_hz"))
+        df.attrs["units"] = dict(zip(self.channels, self.units))
+        return df
+
 
 #: Longest FFT (zero padding included): 2**21 points (32 MiB of complex lines per channel; the
 #: fuzz campaign found a 5.8 M-point FFT of prime-rich length taking 20 s and GiBs).

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import ParameterError, SignalError, VibrolabWarning
+from .standards import COMFORT_SCALE
 
 INF = math.inf
 _Q_BAND = 1.0 / math.sqrt(2.0)
@@ -63,16 +64,6 @@ WEIGHTING_USE = {
     "Wb": "vertical, rail passenger comfort (ISO 2631-4)",
 }
 
-#: ISO 2631-1 Annex C.2.3 comfort reactions (public transport), m/s² r.m.s.; overlapping
-#: by design of the standard.  ⚑ from memory (REFERENCE §6.3): treat as indicative.
-COMFORT_SCALE: tuple[tuple[float, float, str], ...] = (
-    (0.0, 0.315, "not uncomfortable"),
-    (0.315, 0.63, "a little uncomfortable"),
-    (0.5, 1.0, "fairly uncomfortable"),
-    (0.8, 1.6, "uncomfortable"),
-    (1.25, 2.5, "very uncomfortable"),
-    (2.0, INF, "extremely uncomfortable"),
-)
 
 
 def _weighting(name: str) -> tuple[float, ...]:
@@ -288,6 +279,13 @@ class ComfortMetrics:
                  f"VDV {self.vibration_dose_value:.4g} m/s^1.75", f"crest factor {self.crest_factor:.3g}",
                  f"MTVV {self.maximum_transient_vibration_value:.4g} m/s² over {self.duration:g} s"]
         return f"ISO 2631-1 ({self.weighting}): " + ", ".join(parts)
+
+    def plot(self, ax=None, **style):
+        """a_w against the ISO 2631-1 comfort bands (pass several axes' metrics to
+        :func:`vibrolab.plotting.standards.plot_comfort_metrics` directly); returns the Figure."""
+        from ..plotting.standards import plot_comfort_metrics
+
+        return plot_comfort_metrics(self, ax=ax, **style)
 
 
 def evaluate_comfort(acceleration, fs: float, weighting: str = "Wk", *, method: str = "filter",

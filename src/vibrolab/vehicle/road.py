@@ -36,33 +36,8 @@ import numpy as np
 
 from ..exceptions import ParameterError, SignalError
 from ..validation import require_positive
+from .standards import ISO8608_CLASSES, ISO8608_MEANING, N0, N_MAX, N_MIN, WAVINESS  # noqa: F401  (public here too)
 
-#: Reference spatial frequency n0 of ISO 8608, cycles/m.
-N0 = 0.1
-#: Waviness of the class definitions.
-WAVINESS = 2.0
-#: Spatial-frequency band of on-road profiles in ISO 8608:2016 (cycles/m) [REFERENCE S14].
-N_MIN, N_MAX = 0.01, 10.0
-
-#: ISO 8608 road classes: Gd(n0) in m³ (one-sided, n0 = 0.1 cycles/m) as
-#: (lower bound, geometric mean, upper bound).  Upper bounds A–F as in the ISO 8608 generator
-#: of Da Silva (2004) / ``wanglongqi/RoadProfile`` (32, 128, 512, 2048, 8192, 32768 ·10⁻⁶ m³);
-#: geometric means and the G/H rows follow the standard's factor-4 pattern (ISO 8608 Table;
-#: REFERENCE.md §5.1 flags them as not confirmed from a retrieved copy).  Class A has no lower
-#: bound and class H no upper bound (None).
-ISO8608_CLASSES: dict[str, tuple[float | None, float, float | None]] = {
-    "A": (None, 16e-6, 32e-6),
-    "B": (32e-6, 64e-6, 128e-6),
-    "C": (128e-6, 256e-6, 512e-6),
-    "D": (512e-6, 1024e-6, 2048e-6),
-    "E": (2048e-6, 4096e-6, 8192e-6),
-    "F": (8192e-6, 16384e-6, 32768e-6),
-    "G": (32768e-6, 65536e-6, 131072e-6),
-    "H": (131072e-6, 262144e-6, None),
-}
-#: Typical meaning of the classes (Múčka 2018 notes that real paved roads are mostly A–C).
-ISO8608_MEANING = {"A": "very good", "B": "good", "C": "average", "D": "poor", "E": "very poor",
-                   "F": "", "G": "", "H": ""}
 
 CONVENTIONS = ("geometric_mean", "upper", "lower")
 #: Largest synthesised profile (samples per track).
@@ -480,6 +455,9 @@ class RoadClassEstimate:
     reference_psd_m3: float
     waviness: float
     band_cycles_m: tuple[float, float]
+    #: the Welch PSD the class was fitted to (cycles/m, m³), kept for the plot
+    spatial_frequency_cycles_m: np.ndarray | None = field(default=None, repr=False, compare=False)
+    psd_m3: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def to_dict(self):
         return {"road_class": self.road_class, "reference_psd_m3": self.reference_psd_m3,
@@ -489,6 +467,13 @@ class RoadClassEstimate:
         lo, hi = self.band_cycles_m
         return (f"ISO 8608 class {self.road_class}: Gd(n0) = {self.reference_psd_m3:.3g} m³, waviness "
                 f"{self.waviness:.3g}, fitted over {lo:g}–{hi:g} cycles/m")
+
+    def plot(self, ax=None, **style):
+        """The fit (and measured PSD) against the class bands
+        (:func:`vibrolab.plotting.standards.plot_road_class`); returns the Figure."""
+        from ..plotting.standards import plot_road_class
+
+        return plot_road_class(self, ax=ax, **style)
 
 
 def identify_iso8608_class(profile, *, spacing: float | None = None, band=(0.05, 2.0),
@@ -524,7 +509,7 @@ def identify_iso8608_class(profile, *, spacing: float | None = None, band=(0.05,
         if hi is not None and g0 < hi:
             cls = key
             break
-    return RoadClassEstimate(cls, g0, float(w), (float(band[0]), float(band[1])))
+    return RoadClassEstimate(cls, g0, float(w), (float(band[0]), float(band[1])), n, g)
 
 
 # ---------------------------------------------------------------------- CSV
