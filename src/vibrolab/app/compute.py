@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import VibrolabError
-from ..model.parameters import parameter_dimension
+from ..model.parameters import parameter_dimension, parameter_unit
 
 #: slider span: a decade either side of the default for stiffness/damping (log scale), ×0.2–5 else
 LOG_SPAN, LINEAR_SPAN = 10.0, 5.0
@@ -42,12 +42,6 @@ class ModelChoice:
     key: str
     ref: object  # library name (str) or pathlib.Path
     label: str
-
-
-def _unit(dimension: str) -> str:
-    from ..model.parameters import _UNITS
-
-    return _UNITS.get(dimension, "")
 
 
 def parse_overrides(base_system, params) -> tuple[dict, dict]:
@@ -71,7 +65,7 @@ def parse_overrides(base_system, params) -> tuple[dict, dict]:
             errors[name] = str(e)
             continue
         if v < 0 or (v == 0 and dim in ("mass", "inertia")):
-            errors[name] = f"{name} must be {'positive' if dim in ('mass', 'inertia') else 'non-negative'}, got {v:g} {_unit(dim)}".rstrip()
+            errors[name] = f"{name} must be {'positive' if dim in ('mass', 'inertia') else 'non-negative'}, got {v:g} {parameter_unit(base_system, name)}".rstrip()
             continue
         good[name] = v
     return good, errors
@@ -93,7 +87,7 @@ def parameter_table(base_system, system) -> list[dict]:
             base = default if default > 0 else 1.0
             lo, hi = (base / LINEAR_SPAN if default > 0 else 0.0), base * LINEAR_SPAN
         rows.append({"name": name, "value": float(system.parameters.get(name, default)), "default": float(default),
-                     "unit": _unit(dim), "dimension": dim, "min": float(lo), "max": float(hi), "log": bool(log)})
+                     "unit": parameter_unit(base_system, name), "dimension": dim, "min": float(lo), "max": float(hi), "log": bool(log)})
     return rows
 
 
