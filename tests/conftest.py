@@ -53,3 +53,36 @@ def run_cli(capsys):
         return code, out, err
 
     return run
+
+
+#: Chromium flags for every browser test: headless, no sandbox (CI containers), nothing that
+#: reaches the network (updates, sync, QUIC), /tmp instead of the small /dev/shm.
+CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--disable-dev-shm-usage")
+
+
+@pytest.fixture(scope="module")
+def chromium(request):
+    """One headless Chromium (a selenium WebDriver with the browser console log kept) for a test
+    module, quit at its end; the test is skipped where Chromium, chromedriver or selenium is
+    missing.  A module sets its window with ``CHROMIUM_WINDOW = (width, height)`` (default
+    1280 × 1700)."""
+    import shutil
+
+    binary = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver = shutil.which("chromedriver")
+    if not (binary and driver):
+        pytest.skip("headless chromium/chromedriver not installed")
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    width, height = getattr(request.module, "CHROMIUM_WINDOW", (1280, 1700))
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = binary
+    for flag in (*CHROMIUM_FLAGS, f"--window-size={width},{height}"):
+        opts.add_argument(flag)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    drv = webdriver.Chrome(service=Service(driver), options=opts)
+    yield drv
+    drv.quit()

@@ -6,7 +6,6 @@ of an update is measured and printed; a wrong token gets 403."""
 from __future__ import annotations
 
 import json
-import shutil
 import socket
 import threading
 import time
@@ -15,10 +14,8 @@ import urllib.request
 
 import pytest
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
-pytestmark = [pytest.mark.browser,
-              pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="headless chromium/chromedriver not installed")]
+pytestmark = pytest.mark.browser
+CHROMIUM_WINDOW = (1400, 1800)  # the shared ``chromium`` fixture (tests/conftest.py)
 uvicorn = pytest.importorskip("uvicorn")
 
 
@@ -50,20 +47,8 @@ def server():
 
 
 @pytest.fixture(scope="module")
-def browser():
-    webdriver = pytest.importorskip("selenium.webdriver")
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--window-size=1400,1800", "--disable-dev-shm-usage"):
-        opts.add_argument(flag)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    drv = webdriver.Chrome(service=Service(DRIVER), options=opts)
-    yield drv
-    drv.quit()
+def browser(chromium):
+    return chromium
 
 
 def _wait(browser, script, timeout=20.0):

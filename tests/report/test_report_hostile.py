@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import time
 
 import numpy as np
@@ -141,33 +140,18 @@ def test_tex_special_names_typeset_in_the_equations(pages):
     assert eq.count("<svg") >= 4  # symbolic and numeric lines, each typeset
 
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
-
-
 @pytest.mark.browser
-@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="headless chromium/chromedriver not installed")
-def test_nothing_runs_in_chromium(pages):
-    webdriver = pytest.importorskip("selenium.webdriver")
+def test_nothing_runs_in_chromium(pages, chromium):
     from selenium.common.exceptions import NoAlertPresentException
-    from selenium.webdriver.chrome.service import Service
 
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-dev-shm-usage",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync"):
-        opts.add_argument(flag)
-    drv = webdriver.Chrome(service=Service(DRIVER), options=opts)
-    try:
-        for name, path in pages.items():
-            drv.get(path.as_uri())
-            time.sleep(0.3)
-            with pytest.raises(NoAlertPresentException):
-                drv.switch_to.alert.text  # noqa: B018
-            assert drv.execute_script("return window.__pwned === undefined"), name
-            # the page still works: its own script ran (the model report animates its modes)
-            if name == "model":
-                assert drv.execute_script("return !!(window.vibrolabAnimations && window.vibrolabAnimations.schematic)")
-            assert drv.execute_script("return document.querySelectorAll('img').length") == 0, name
-    finally:
-        drv.quit()
+    drv = chromium
+    for name, path in pages.items():
+        drv.get(path.as_uri())
+        time.sleep(0.3)
+        with pytest.raises(NoAlertPresentException):
+            drv.switch_to.alert.text  # noqa: B018
+        assert drv.execute_script("return window.__pwned === undefined"), name
+        # the page still works: its own script ran (the model report animates its modes)
+        if name == "model":
+            assert drv.execute_script("return !!(window.vibrolabAnimations && window.vibrolabAnimations.schematic)")
+        assert drv.execute_script("return document.querySelectorAll('img').length") == 0, name
