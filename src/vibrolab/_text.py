@@ -21,10 +21,12 @@ def fmt(value, unit: str = "", digits: int = 5) -> str:
     return f"{value:.{digits}g} {unit}".strip()
 
 
-def text_table(rows, headers=None) -> str:
+def text_table(rows, headers=None, *, key_column: bool = True) -> str:
     """An aligned plain-text table (lines joined by newlines; '' for no rows); ``rows`` are
-    sequences of already formatted cells."""
-    rows = [[str(c) for c in r] for r in rows]
+    sequences of already formatted cells.  ``key_column=False`` leaves out the first column
+    (a channel name when there is only one channel)."""
+    rows = [[str(c) for c in r][0 if key_column else 1:] for r in rows]
+    headers = headers if key_column or not headers else headers[1:]
     if headers:
         rows = [list(map(str, headers))] + rows
     if not rows:

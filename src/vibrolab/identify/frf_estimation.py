@@ -128,8 +128,10 @@ class FRFEstimate:
             for fp in peaks:
                 k = int(np.argmin(np.abs(f - fp)))
                 rows.append((ch, fmt(fp, "Hz", 6), fmt(abs(self.frf[i][k]), self.units[i].replace("unknown", "")), fmt(self.coherence[i][k], digits=4)))
-        lines.append(text_table(rows, headers=["response", "resonance peak", "|H|", "coherence"]) or "no resonance peaks")
-        lines += [f"mean coherence ({ch}): {fmt(float(np.mean(self.coherence[i][sel])), digits=4)}"
+        many = len(self.response_channels) > 1
+        lines.append(text_table(rows, headers=["response", "resonance peak", "|H|", "coherence"], key_column=many)
+                     or "no resonance peaks")
+        lines += [f"mean coherence{f' ({ch})' if many else ''}: {fmt(float(np.mean(self.coherence[i][sel])), digits=4)}"
                   for i, ch in enumerate(self.response_channels)]
         return "\n".join(lines)
 

@@ -88,11 +88,11 @@ class PSD:
         lines = [f"Welch PSD ({self.scaling}), {self.window} window, Δf = {fmt(self.resolution_hz, 'Hz')}, "
                  f"{self.n_averages} average(s), fs = {fmt(self.fs, 'Hz')}"]
         if self.scaling == "density":
-            lines += [f"overall RMS from the PSD: {fmt(float(r))} {_signal_unit(u)} ({c})"
+            lines += [f"overall RMS from the PSD: {fmt(float(r))} {_signal_unit(u)}" + (f" ({c})" if len(self.channels) > 1 else "")
                       for c, u, r in zip(self.channels, self.units, self.rms())]
         rows = [(c, fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude, self.units[k]))
                 for k, c in enumerate(self.channels) for p in largest_peaks(self.frequency_hz, self.psd[k], n_peaks, fmax=fmax)]
-        lines.append(text_table(rows, headers=["channel", "peak frequency", "PSD"]))
+        lines.append(text_table(rows, headers=["channel", "peak frequency", "PSD"], key_column=len(self.channels) > 1))
         return "\n".join(lines).rstrip()
 
     def to_dataframe(self):

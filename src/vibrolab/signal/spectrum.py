@@ -111,7 +111,8 @@ class Spectrum:
                 f"{self.n_averages} average(s), fs = {fmt(self.fs, 'Hz')}")
         rows = [(self.channels[k], fmt(p.frequency_hz, "Hz", 6), fmt(p.amplitude, self.units[k]))
                 for k in range(len(self.channels)) for p in self.peaks(n_peaks, channel=k, fmax=fmax)]
-        return "\n".join([head, text_table(rows, headers=["channel", "peak frequency", "amplitude"])]).rstrip()
+        table = text_table(rows, headers=["channel", "peak frequency", "amplitude"], key_column=len(self.channels) > 1)
+        return "\n".join([head, table]).rstrip()
 
     def to_dataframe(self):
         """One row per line (index ``frequency_hz``), one amplitude column per channel."""
