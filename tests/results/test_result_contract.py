@@ -61,7 +61,7 @@ def dashed_x(ax) -> list[float]:
 
 
 FS = 1000.0
-T = np.arange(4000) / FS  # 4 s: every sine below has an integer number of cycles
+T = np.arange(2000) / FS  # 2 s: every sine below has an integer number of cycles
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +113,8 @@ def test_psd(two_sines):
         assert_shows(text, q["frequency_hz"], 6)
         assert_shows(text, q["amplitude"])
     assert "RMS" in text and "g^2/Hz" in text and "(m/s^2)^2/Hz" in text
-    ax = assert_draws(p)
+    ax = assert_draws(p, lw=2.5)
+    assert all(ln.get_linewidth() == 2.5 for ln in ax.get_lines())  # **style reaches the curves
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
     np.testing.assert_array_equal(lines["a"].get_xdata(), p.frequency_hz)
     np.testing.assert_array_equal(lines["b"].get_ydata(), p.psd[1])
@@ -458,8 +459,9 @@ def test_response_spectrum():
         assert_shows(text, Sa[i, j])
         assert_shows(text, Sa[i, j] / d["peak_ground_acceleration_m_s2"])
     assert "m/s²" in text and "2%" in text and "5%" in text
-    ax = assert_draws(rs)
+    ax = assert_draws(rs, lw=2.5)
     curves = ax.get_lines()[:2]
+    assert [ln.get_linewidth() for ln in curves] == [2.5, 2.5]
     for i, ln in enumerate(curves):
         np.testing.assert_array_equal(ln.get_xdata(), rs.periods_s)
         np.testing.assert_array_equal(ln.get_ydata(), rs.spectral_acceleration_m_s2[i])
@@ -475,7 +477,7 @@ def test_specimen_response():
     md.add_mass("m2", 50.0)
     md.add_spring("k1", ("table", "m1"), 4e5)
     md.add_spring("k2", ("m1", "m2"), 2e5)
-    t = np.linspace(0.0, 2.0, 801)
+    t = np.linspace(0.0, 1.0, 401)
     res = specimen_response(md.build(), t, 2.0 * np.sin(2 * np.pi * 3.0 * t))
     d = res.to_dict()
     text = res.summary()
@@ -501,3 +503,12 @@ def test_no_result_plot_registers_a_pyplot_figure(two_sines):
     amplitude_spectrum(x, FS).plot()
     features(x, FS).plot()
     assert len(plt.get_fignums()) == before
+
+
+def test_a_modal_fit_without_its_measurement_says_so(sdof_fit):
+    from dataclasses import replace
+
+    from vibrolab.exceptions import VibrolabError
+
+    with pytest.raises(VibrolabError, match="no measured FRF"):
+        replace(sdof_fit[0], measured=None).plot()

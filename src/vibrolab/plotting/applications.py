@@ -78,11 +78,12 @@ def plot_conveyor(c, *, ax=None):
     return fig
 
 
-def plot_response_spectrum(spectrum, *, ax=None):
-    """Absolute-acceleration response spectrum S_a(T), one curve per damping ratio, with the PGA."""
+def plot_response_spectrum(spectrum, *, ax=None, **style):
+    """Absolute-acceleration response spectrum S_a(T), one curve per damping ratio, with the PGA;
+    ``style`` goes to the curves."""
     fig, (ax,) = _panels(ax, 1, 1, 1, (7, 4))
     for i, z in enumerate(spectrum.damping_ratios):
-        ax.plot(spectrum.periods_s, spectrum.spectral_acceleration_m_s2[i], label=f"ζ = {z:.0%}")
+        ax.plot(spectrum.periods_s, spectrum.spectral_acceleration_m_s2[i], **{"label": f"ζ = {z:.0%}", **style})
     ax.axhline(spectrum.peak_ground_acceleration_m_s2, color="0.5", ls="--", lw=0.8, label="PGA")
     ax.set_xlabel("period T (s)")
     ax.set_ylabel("S_a (m/s²)")
@@ -92,13 +93,14 @@ def plot_response_spectrum(spectrum, *, ax=None):
     return fig
 
 
-def plot_specimen_response(response, *, ax=None):
-    """Displacement of each specimen dof relative to the table (mm) against time."""
+def plot_specimen_response(response, *, ax=None, **style):
+    """Displacement of each specimen dof relative to the table (mm) against time; ``style`` goes
+    to the curves."""
     from .text import plain
 
     fig, (ax,) = _panels(ax, 1, 1, 1, (8, 3.2))
     for i, d in enumerate(response.dofs):
-        ax.plot(response.time, np.asarray(response.relative_displacement)[i] * 1e3, lw=0.8, label=plain(d))
+        ax.plot(response.time, np.asarray(response.relative_displacement)[i] * 1e3, **{"lw": 0.8, "label": plain(d), **style})
     ax.set_xlabel("time (s)")
     ax.set_ylabel("displacement relative to the table (mm)")
     ax.legend(fontsize=8)

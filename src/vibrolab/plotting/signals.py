@@ -40,12 +40,13 @@ def plot_spectrum(spec, ax=None, *, channel=None, n_peaks: int = 5, log: bool = 
     return fig
 
 
-def plot_psd(p, ax=None, *, fmax=None):
+def plot_psd(p, ax=None, *, fmax=None, **style):
+    """Welch PSD of every channel (log scale); ``style`` goes to the curves (e.g. ``lw=1.5``)."""
     fig, ax = _ax(ax)
     f = p.frequency_hz
     sel = slice(None) if fmax is None else f <= fmax
     for k, ch in enumerate(p.channels):
-        ax.semilogy(f[sel], p.psd[k][sel], lw=0.8, label=ch)
+        ax.semilogy(f[sel], p.psd[k][sel], **{"lw": 0.8, "label": ch, **style})
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(f"PSD ({p.units[0]})")
     ax.set_title(f"Welch PSD — {p.window}, Δf = {p.resolution_hz:.3g} Hz, {p.n_averages} averages")
@@ -69,14 +70,16 @@ def plot_spectrogram(sg, ax=None, *, fmax=None, db_range: float = 80.0):
     return fig
 
 
-def plot_features(feat, ax=None):
+def plot_features(feat, ax=None, **style):
+    """r.m.s., peak, crest factor and kurtosis of every channel as grouped bars (log scale);
+    ``style`` goes to the bars."""
     fig, ax = _ax(ax, figsize=(8, 3.6))
     names = ("rms", "peak", "crest_factor", "kurtosis")
     x = np.arange(len(names))
     width = 0.8 / max(1, len(feat.channels))
     for i, ch in enumerate(feat.channels):
         vals = [getattr(feat, n)[i] for n in names]
-        ax.bar(x + i * width, vals, width, label=ch)
+        ax.bar(x + i * width, vals, width, **{"label": ch, **style})
     ax.set_xticks(x + 0.4 - width / 2)
     ax.set_xticklabels(names)
     ax.set_yscale("log")
@@ -157,7 +160,9 @@ def plot_frf(est, ax=None, *, model=None, output: int = 0, fmin=None, fmax=None)
 def plot_modal_fit(fit, ax=None, **kwargs):
     """The measured FRF that ``fit`` came from with the identified model overlaid."""
     if fit.measured is None:
-        raise ValueError("this ModalFit carries no measured FRF to plot against")
+        from ..exceptions import SignalError
+
+        raise SignalError("this ModalFit carries no measured FRF to plot against")
     lo, hi = fit.frequency_range_hz
     kwargs.setdefault("fmin", lo)
     kwargs.setdefault("fmax", hi)
