@@ -7,16 +7,11 @@ from __future__ import annotations
 import numpy as np
 
 
-def _figure(nrows=1, ncols=1, **kw):
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(nrows, ncols, squeeze=False, **kw)
-    return fig, axes
-
-
 def _ax(ax, figsize=(8, 4.2)):
     if ax is None:
-        fig, axes = _figure(1, 1, figsize=figsize, constrained_layout=True)
+        from . import new_figure
+
+        fig, axes = new_figure(figsize=figsize)  # pyplot-free: nothing leaks (plotting contract)
         return fig, axes[0, 0]
     return ax.figure, ax
 
@@ -45,12 +40,13 @@ def plot_spectrum(spec, ax=None, *, channel=None, n_peaks: int = 5, log: bool = 
     return fig
 
 
-def plot_psd(p, ax=None, *, fmax=None):
+def plot_psd(p, ax=None, *, fmax=None, **style):
+    """Welch PSD of every channel (log scale); ``style`` goes to the curves (e.g. ``lw=1.5``)."""
     fig, ax = _ax(ax)
     f = p.frequency_hz
     sel = slice(None) if fmax is None else f <= fmax
     for k, ch in enumerate(p.channels):
-        ax.semilogy(f[sel], p.psd[k][sel], lw=0.8, label=ch)
+        ax.semilogy(f[sel], p.psd[k][sel], **{"lw": 0.8, "label": ch, **style})
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(f"PSD ({p.units[0]})")
     ax.set_title(f"Welch PSD — {p.window}, Δf = {p.resolution_hz:.3g} Hz, {p.n_averages} averages")
@@ -74,14 +70,16 @@ def plot_spectrogram(sg, ax=None, *, fmax=None, db_range: float = 80.0):
     return fig
 
 
-def plot_features(feat, ax=None):
+def plot_features(feat, ax=None, **style):
+    """r.m.s., peak, crest factor and kurtosis of every channel as grouped bars (log scale);
+    ``style`` goes to the bars."""
     fig, ax = _ax(ax, figsize=(8, 3.6))
     names = ("rms", "peak", "crest_factor", "kurtosis")
     x = np.arange(len(names))
     width = 0.8 / max(1, len(feat.channels))
     for i, ch in enumerate(feat.channels):
         vals = [getattr(feat, n)[i] for n in names]
-        ax.bar(x + i * width, vals, width, label=ch)
+        ax.bar(x + i * width, vals, width, **{"label": ch, **style})
     ax.set_xticks(x + 0.4 - width / 2)
     ax.set_xticklabels(names)
     ax.set_yscale("log")
@@ -110,11 +108,10 @@ def plot_frf(est, ax=None, *, model=None, output: int = 0, fmin=None, fmax=None)
 
     sel = band_mask(f, fmin, fmax) & (f > 0)
     if ax is None:
-        import matplotlib.pyplot as plt
+        from . import new_figure
 
-        fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True, constrained_layout=True,
-                                 gridspec_kw={"height_ratios": [3, 1.4, 1]})
-        ax_m, ax_p, ax_c = axes
+        fig, axes = new_figure(3, 1, figsize=(9, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 1.4, 1]})
+        ax_m, ax_p, ax_c = axes[:, 0]
     else:
         fig, ax_m, ax_p, ax_c = ax.figure, ax, None, None
     label = getattr(est, "estimator", "measured")
@@ -160,7 +157,9 @@ def plot_frf(est, ax=None, *, model=None, output: int = 0, fmin=None, fmax=None)
 def plot_modal_fit(fit, ax=None, **kwargs):
     """The measured FRF that ``fit`` came from with the identified model overlaid."""
     if fit.measured is None:
-        raise ValueError("this ModalFit carries no measured FRF to plot against")
+        from ..exceptions import SignalError
+
+        raise SignalError("this ModalFit carries no measured FRF to plot against")
     lo, hi = fit.frequency_range_hz
     kwargs.setdefault("fmin", lo)
     kwargs.setdefault("fmax", hi)
