@@ -205,18 +205,56 @@ def _scalar_if_scalar(time, values):
 
 # ----------------------------------------------------------------------------- the system
 class SDOF:
-    """A mass–spring–damper system  m x'' + c x' + k x = f(t).
-
-    Parameters (SI)
-    ---------------
-    mass : kg, > 0
-    stiffness : N/m, > 0 — or give ``static_deflection`` (m) instead: k = m g / δst
-    damping : viscous coefficient c (N·s/m, >= 0), or
-    damping_ratio : ζ = c / (2√(km)) (>= 0); neither means undamped
-    gravity : m/s², used only with ``static_deflection`` (and to report it)
+    """A mass–spring–damper system m x'' + c x' + k x = f(t).
 
     The object is immutable; properties use the textbook names (all frequencies in rad/s
     unless the name ends in ``_hz``).
+
+    Parameters
+    ----------
+    mass : float
+        m, kg (> 0).
+    stiffness : float, optional
+        k, N/m (> 0).  Give it or ``static_deflection``.
+    damping : float, optional
+        Viscous coefficient c, N·s/m (>= 0).  Give it or ``damping_ratio``; neither means
+        undamped.
+    damping_ratio : float, optional
+        ζ = c / (2√(km)), dimensionless (>= 0).
+    static_deflection : float, optional
+        δst, m (> 0), instead of ``stiffness``: k = m g / δst.
+    gravity : float, optional
+        g, m/s² (default 9.80665), used only with ``static_deflection`` (and to report it).
+
+    Raises
+    ------
+    ParameterError
+        A non-positive mass or stiffness, a negative damping, or both (or neither) of
+        ``stiffness``/``static_deflection``, or both ``damping`` and ``damping_ratio``.
+
+    Notes
+    -----
+    ωn = √(k/m), c_cr = 2√(km), ζ = c/c_cr, ωd = ωn√(1 − ζ²) (Rao §2.2, §2.6); k δst = m g
+    (Rao §2.2).  The forced-response methods use the magnification factor, phase and
+    transmissibility of Rao §3.4–§3.7 and §9.10 (see :func:`magnification_factor`).
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, ch. 2 and 3.
+    .. [2] D. J. Inman, *Engineering Vibration*, 4th ed., Pearson, 2014, ch. 1 and 2.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> s = vl.SDOF(mass=10.0, stiffness=4000.0, damping_ratio=0.05)
+    >>> s.natural_frequency, round(s.natural_frequency_hz, 4)   # √(4000/10) = 20 rad/s
+    (20.0, 3.1831)
+    >>> round(s.damping_coefficient, 6), round(s.damped_natural_frequency, 4)
+    (20.0, 19.975)
+    >>> round(s.steady_state_amplitude(100.0, 20.0), 6)       # (F0/k)/(2ζ) at resonance, m
+    0.25
+    >>> round(vl.SDOF(mass=2.0, static_deflection=0.01).stiffness, 2)   # m g / δst, N/m
+    1961.33
     """
 
     __slots__ = ("_m", "_k", "_c", "_zeta", "_g", "_given")
@@ -284,7 +322,7 @@ class SDOF:
     # -- parameters ---------------------------------------------------------------------
     @property
     def given(self) -> tuple:
-        """What the constructor was given: ('stiffness'|'static_deflection', 'damping'|'damping_ratio'|None)."""
+        """What the constructor was given: (``"stiffness"`` or ``"static_deflection"``, ``"damping"``, ``"damping_ratio"`` or None)."""
         return self._given
 
     @property
@@ -416,8 +454,9 @@ class SDOF:
     def half_power_frequencies(self):
         """Exact half-power points (rad/s) of the displacement amplitude curve, or ``None``.
 
-        |X(Ω)| = X_peak/√2 gives r² = 1 − 2ζ² ∓ 2ζ√(1 − ζ²) (from MF² = 1/(8ζ²(1 − ζ²))).
-        Both points exist for ζ < sin(π/8) ≈ 0.383 (lower root > 0); ``None`` otherwise.
+        The amplitude X(Ω) = X_peak/√2 gives r² = 1 − 2ζ² ∓ 2ζ√(1 − ζ²) (from
+        MF² = 1/(8ζ²(1 − ζ²))).  Both points exist for ζ < sin(π/8) ≈ 0.383 (lower root > 0);
+        ``None`` otherwise.
         """
         z = self._zeta
         if z == 0.0:
@@ -431,7 +470,7 @@ class SDOF:
 
     @property
     def peak_frequency(self):
-        """Ω at the maximum of |X(Ω)|: ωn √(1 − 2ζ²) (rad/s)  (Rao §3.4).
+        """Ω at the maximum of the amplitude X(Ω): ωn √(1 − 2ζ²) (rad/s)  (Rao §3.4).
 
         ``None`` for ζ >= 1/√2, where the amplitude decreases monotonically from Ω = 0.
         """

@@ -43,13 +43,55 @@ class IsolatorDesign:
 
 
 def isolator_design(mass, frequency, target_transmissibility, damping_ratio=0.0, *, gravity=STANDARD_GRAVITY):
-    """Stiffness and static deflection giving force transmissibility ``target`` at Ω = ``frequency``.
+    """Stiffness and static deflection giving a target force transmissibility at one frequency.
 
-    TR(r, ζ) = T is solved for s = r² (Rao §9.10, TR formula squared):
+    Parameters
+    ----------
+    mass : float
+        Isolated mass m, kg (> 0).
+    frequency : float
+        Forcing frequency Ω, rad/s (> 0).
+    target_transmissibility : float
+        T, dimensionless, 0 < T < 1.
+    damping_ratio : float, optional
+        ζ of the mount, dimensionless (>= 0, default 0).
+    gravity : float, optional
+        g, m/s² (default 9.80665), for the static deflection.
+
+    Returns
+    -------
+    IsolatorDesign
+        Frozen result with ``stiffness`` (N/m), ``static_deflection`` (m), ``damping``
+        (N·s/m), ``natural_frequency`` (rad/s) and ``frequency_ratio``.
+
+    Raises
+    ------
+    ParameterError
+        A non-positive mass or frequency, a negative damping ratio, or T >= 1 (TR >= 1 for
+        every r <= √2).
+
+    Notes
+    -----
+    TR(r, ζ) = T (Rao §9.10) is solved for s = r²:
     T² s² + (4ζ²(T² − 1) − 2T²) s + (T² − 1) = 0, whose one positive root (0 < T < 1) lies in
     the isolation region s > 2.  Undamped it reduces to r² = 1 + 1/T, i.e. Rao's
-    r² = (2 − R)/(1 − R) with reduction R = 1 − T.  Then ωn = Ω/r, k = m ωn²,
-    δst = g/ωn².
+    r² = (2 − R)/(1 − R) with reduction R = 1 − T.  Then ωn = Ω/r, k = m ωn², δst = g/ωn².
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, §9.10.
+
+    Examples
+    --------
+    A 100 kg machine at 25 Hz, 10 % transmissibility, undamped mount (r² = 11):
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> d = vl.isolator_design(100.0, 2 * math.pi * 25.0, 0.1)
+    >>> round(d.frequency_ratio ** 2, 6), round(d.stiffness), round(d.static_deflection * 1e3, 3)
+    (11.0, 224309, 4.372)
+    >>> round(vl.transmissibility(d.frequency_ratio, 0.0), 6)
+    0.1
     """
     where = "isolator_design"
     m = _positive(mass, "mass", "kg", where)

@@ -65,9 +65,43 @@ def _denominator(r, z):
 
 
 def magnification_factor(frequency_ratio, damping_ratio):
-    """Dynamic magnification X k / F0 = 1/√((1 − r²)² + (2ζr)²)  (Rao §3.4).
+    """Dynamic magnification X k / F0 of a harmonically forced SDOF system.
 
-    Vectorised over numpy arrays (broadcast).  Undamped at r = 1 gives ``inf``.
+    Parameters
+    ----------
+    frequency_ratio : float or array_like
+        r = Ω/ωn, dimensionless (finite, >= 0).
+    damping_ratio : float or array_like
+        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+
+    Returns
+    -------
+    float or ndarray
+        MF = 1/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs (a float for scalars);
+        ``inf`` undamped at r = 1.
+
+    Raises
+    ------
+    ParameterError
+        A negative or non-finite ratio.
+
+    Notes
+    -----
+    Steady-state amplitude X = (F0/k)·MF of m x'' + c x' + k x = F0 sin Ωt (Rao §3.4).
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, §3.4.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> round(vl.magnification_factor(0.5, 0.1), 4)     # 1/√(0.75² + 0.1²)
+    1.3216
+    >>> round(vl.magnification_factor(1.0, 0.05), 6)     # 1/(2ζ) at resonance
+    10.0
+    >>> vl.magnification_factor([0.0, 1.0, 2.0], 0.25).round(4).tolist()
+    [1.0, 2.0, 0.3162]
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "magnification_factor")
     with np.errstate(divide="ignore"):
@@ -75,9 +109,41 @@ def magnification_factor(frequency_ratio, damping_ratio):
 
 
 def phase_angle(frequency_ratio, damping_ratio):
-    """Phase lag φ (rad) of the displacement behind the force: atan2(2ζr, 1 − r²)  (Rao §3.4).
+    """Phase lag φ (rad) of the displacement behind the force of a forced SDOF system.
 
-    In [0, π]; π/2 at r = 1 for any ζ > 0.  Undamped: 0 below resonance, π above (π/2 at r = 1).
+    Parameters
+    ----------
+    frequency_ratio : float or array_like
+        r = Ω/ωn, dimensionless (finite, >= 0).
+    damping_ratio : float or array_like
+        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+
+    Returns
+    -------
+    float or ndarray
+        φ = atan2(2ζr, 1 − r²) in [0, π] rad, the broadcast shape of the inputs.
+
+    Raises
+    ------
+    ParameterError
+        A negative or non-finite ratio.
+
+    Notes
+    -----
+    Rao §3.4.  φ = π/2 at r = 1 for any ζ > 0; undamped: 0 below resonance, π
+    above (π/2 at r = 1).
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, §3.4.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> round(vl.phase_angle(0.5, 0.1), 4)               # atan(0.1/0.75)
+    0.1326
+    >>> round(vl.phase_angle(1.0, 0.1), 4)               # π/2 at resonance
+    1.5708
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "phase_angle")
     phi = np.arctan2(2.0 * z * r, 1.0 - r * r)
@@ -86,10 +152,42 @@ def phase_angle(frequency_ratio, damping_ratio):
 
 
 def transmissibility(frequency_ratio, damping_ratio):
-    """Force (or displacement) transmissibility √(1 + (2ζr)²)/√((1 − r²)² + (2ζr)²).
+    """Force (or displacement) transmissibility of an SDOF isolator.
 
+    Parameters
+    ----------
+    frequency_ratio : float or array_like
+        r = Ω/ωn, dimensionless (finite, >= 0).
+    damping_ratio : float or array_like
+        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+
+    Returns
+    -------
+    float or ndarray
+        TR = √(1 + (2ζr)²)/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs.
+
+    Raises
+    ------
+    ParameterError
+        A negative or non-finite ratio.
+
+    Notes
+    -----
     Rao §3.6 (base motion, X/Y) and Rao §9.10 (force transmitted to the foundation,
-    F_T/F0) — the same function.  Equals 1 at r = √2 for every ζ (Rao §9.10).
+    F_T/F0) give the same function.  TR = 1 at r = √2 for every ζ (Rao §9.10): isolation
+    needs r > √2.
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, §3.6 and §9.10.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> round(vl.transmissibility(3.0, 0.0), 4)          # 1/(r² − 1)
+    0.125
+    >>> round(vl.transmissibility(2 ** 0.5, 0.2), 6)     # 1 at r = √2, any ζ
+    1.0
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "transmissibility")
     with np.errstate(divide="ignore"):
@@ -108,10 +206,42 @@ def transmissibility_phase(frequency_ratio, damping_ratio):
 
 
 def normalized_unbalance_amplitude(frequency_ratio, damping_ratio):
-    """Rotating unbalance M X/(m e) = r²/√((1 − r²)² + (2ζr)²)  (Rao §3.7).
+    """Amplitude ratio M X/(m e) of a machine with a rotating unbalance.
 
-    M is the total mass of the machine (the SDOF mass), m e the unbalance.  The same function
-    is the relative-motion ratio Z/Y of base excitation (Rao §3.6).
+    Parameters
+    ----------
+    frequency_ratio : float or array_like
+        r = Ω/ωn, dimensionless (finite, >= 0).
+    damping_ratio : float or array_like
+        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+
+    Returns
+    -------
+    float or ndarray
+        M X/(m e) = r²/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs; M is the
+        total mass of the machine (the SDOF mass), m e the unbalance (kg·m).
+
+    Raises
+    ------
+    ParameterError
+        A negative or non-finite ratio.
+
+    Notes
+    -----
+    Rao §3.7.  The same function is the relative-motion ratio Z/Y of base
+    excitation (Rao §3.6).  It tends to 1 for r → ∞.
+
+    References
+    ----------
+    .. [1] S. S. Rao, *Mechanical Vibrations*, 6th ed., Pearson, 2017, §3.6 and §3.7.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> round(vl.normalized_unbalance_amplitude(1.0, 0.1), 6)   # 1/(2ζ) at r = 1
+    5.0
+    >>> round(vl.normalized_unbalance_amplitude(10.0, 0.0), 4)  # 100/99
+    1.0101
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "normalized_unbalance_amplitude")
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -125,12 +125,49 @@ def parse_quantity(
 ) -> float:
     """Return ``value`` in SI units of ``dimension``.
 
-    ``value`` is a number (taken as already SI) or a string such as ``"4 kN/m"``.
-    With ``require_unit=True`` a bare number is refused: used for frequencies and speeds on
-    the CLI, where Hz and rad/s are easy to confuse.
+    Parameters
+    ----------
+    value : float or str
+        A number (taken as already SI) or a string with a unit such as ``"4 kN/m"``.
+    dimension : str
+        One of ``vibrolab.units.DIMENSIONS`` (``"mass"``, ``"stiffness"``, ``"frequency"``,
+        ``"angular_frequency"``, ``"speed"``, ...).
+    name : str, optional
+        The parameter's name, used in error messages.
+    where : str, optional
+        Where the value came from (a file, a field), prefixed to error messages.
+    require_unit : bool, optional
+        Refuse a bare number (used for frequencies and speeds on the CLI, where Hz and rad/s
+        are easy to confuse).
 
+    Returns
+    -------
+    float
+        The value in the SI unit of ``dimension`` (``DIMENSIONS[dimension]``).
+
+    Raises
+    ------
+    UnitError
+        A unit of another dimension, an unknown unit, a missing unit with
+        ``require_unit=True``, or a non-finite value.
+    ValueError
+        An unknown ``dimension`` (a programming error).
+
+    Notes
+    -----
     Frequencies: ``dimension="angular_frequency"`` returns rad/s and accepts Hz, rpm and rad/s
     (1 Hz = 2π rad/s, 1 rpm = 2π/60 rad/s); ``dimension="frequency"`` returns Hz from the same.
+    Conversion factors are those of pint's default registry.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> vl.parse_quantity("4 kN/m", "stiffness")
+    4000.0
+    >>> round(vl.parse_quantity("600 rpm", "angular_frequency"), 4)     # 10 rev/s = 20π rad/s
+    62.8319
+    >>> vl.parse_quantity(250.0, "mass")
+    250.0
     """
     label = _describe(where, name)
     if dimension not in DIMENSIONS:
