@@ -95,9 +95,38 @@ def resolve_spec(ref, **overrides) -> tuple[dict, str, dict]:
 def load_model(path_or_library_name, **overrides):
     """Load a System from a TOML model file, a library model name, or a spec dict.
 
-    ``overrides`` change named parameters before the model is built (values are SI numbers
-    or strings with units): ``load_model("quarter-car-2dof", **{"body.mass": "300 kg"})``.
-    An unknown key is an error listing the valid ones.
+    Parameters
+    ----------
+    path_or_library_name : str, os.PathLike or dict
+        A model file (``schema_version = 1``, see ``docs/model_files.md``), the name of a
+        library model (``vibrolab models list``), or a spec dict of the same structure.
+    **overrides : float or str
+        Named parameters changed before the model is built, keyed by
+        :attr:`System.parameters` names (``"body.mass"``, ``"tyre.stiffness"``) or, for
+        library models, the factory's own parameters; values are SI numbers or strings with
+        units (``"300 kg"``).
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    ModelError
+        A file or name that is neither, an inconsistent model, or an unknown override key
+        (the message lists the valid ones).
+    UnitError
+        A value with a wrong unit.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> s = vl.load_model("quarter-car-2dof")
+    >>> s.dofs, s.bases, s.parameters["tyre.stiffness"]
+    (('body', 'wheel'), ('road',), 160000.0)
+    >>> heavy = vl.load_model("quarter-car-2dof", **{"body.mass": "300 kg"})
+    >>> heavy.mass_matrix.diagonal().tolist()
+    [300.0, 40.0]
     """
     spec, where, rest = resolve_spec(path_or_library_name, **overrides)
     if rest:
@@ -134,10 +163,35 @@ def apply_overrides(spec: Mapping, overrides: Mapping, *, where: str = "model") 
 # ---------------------------------------------------------------------------------- writing
 # (implemented in model_writer.py; these wrappers keep the public names here)
 def save_model(system_or_spec, path=None) -> str:
-    """Write a System or a spec as a TOML model file (atomically); returns the text.
+    r"""Write a System or a spec as a TOML model file (atomically); return the text.
 
-    With ``path=None`` only the text is returned.  Numbers are written in SI with their unit
-    (``mass = "250 kg"``) so the file reads back to exactly the same model.
+    Parameters
+    ----------
+    system_or_spec : System or dict
+        The model to write.
+    path : str or os.PathLike, optional
+        Destination; with None only the text is returned.  An existing file that vibrolab
+        did not write is not overwritten.
+
+    Returns
+    -------
+    str
+        The TOML text.  Numbers are written in SI with their unit (``mass = "250 kg"``), so
+        the file reads back to exactly the same model.
+
+    Raises
+    ------
+    ModelError
+        Something that is neither a System nor a spec dict.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> text = vl.save_model(vl.load_model("quarter-car-2dof"))
+    >>> print(text.splitlines()[0])
+    schema_version = 1
+    >>> '[dofs.body]\nmass = "250 kg"' in text
+    True
     """
     from .model_writer import save_model as _save
 

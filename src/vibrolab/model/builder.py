@@ -73,7 +73,49 @@ def _check_positive(value, what: str, allow_zero: bool = False) -> float:
 
 
 class Model:
-    """A mutable description that :meth:`build` turns into an immutable :class:`System`."""
+    """A mutable description of a lumped model that :meth:`build` turns into a :class:`System`.
+
+    Add masses, inertias, rigid bodies, bases, springs and dampers by name, then call
+    :meth:`build`.  Attachment names are a dof label (``"body"``), a rigid-body point
+    (``"car.front"``), ``"ground"``, or a base input added with :meth:`add_base`.
+
+    Parameters
+    ----------
+    name : str, optional
+        The model's display name.
+    where : str, optional
+        Prefixed to error messages (e.g. the model file's name).
+
+    Raises
+    ------
+    ModelError
+        From the ``add_*`` methods and :meth:`build`: a repeated or unknown name, a negative
+        value, a model without mass.
+
+    Notes
+    -----
+    Each element's deformation is δ = g·q + h·u and assembly is K += k g gᵀ, K_b += −k g hᵀ
+    (Rao, *Mechanical Vibrations*, 6th ed., §6.4–§6.5).  A rigid body's point at (x, y)
+    moves z + x·θ + y·φ (small rotations).
+
+    Examples
+    --------
+    A quarter car: ω² = λ of det(K − λM) = 0, λ² − 4464 λ + 256000 = 0 (rad²/s²).
+
+    >>> import vibrolab as vl
+    >>> m = vl.Model("quarter car")
+    >>> m.add_mass("body", 250.0), m.add_mass("wheel", 40.0), m.add_base("road")
+    ('body', 'wheel', 'road')
+    >>> m.add_spring("suspension", ("body", "wheel"), 16e3)
+    'suspension'
+    >>> m.add_spring("tyre", ("wheel", "road"), 160e3)
+    'tyre'
+    >>> system = m.build()
+    >>> system.dofs, system.bases
+    (('body', 'wheel'), ('road',))
+    >>> vl.modal_analysis(system).natural_frequencies_hz.round(4).tolist()
+    [1.2132, 10.5642]
+    """
 
     def __init__(self, name: str = "", *, where: str = ""):
         self.name = name

@@ -51,18 +51,55 @@ def _dense_vector(indices, coefficients, n) -> np.ndarray:
 
 @dataclass(frozen=True, init=False, eq=False)
 class Element:
-    """A linear spring or viscous damper, δ = g·q + h·u.
+    """A linear spring or viscous damper whose deformation is δ = g·q + h·u.
 
-    ``value`` is the stiffness (N/m, or N·m/rad for a torsional spring) or damping
-    coefficient (N·s/m, N·m·s/rad).  g is stored sparsely: ``dof_indices`` (the dofs the
-    element touches) with ``dof_coefficients``; h likewise over the base inputs
-    (``base_indices``, ``base_coefficients``).  ``ends`` records the two attachment names as
-    the user wrote them; ``torsional`` marks rotational elements.
+    g is stored sparsely: ``dof_indices`` (the dofs the element touches) with
+    ``dof_coefficients``; h likewise over the base inputs (``base_indices``,
+    ``base_coefficients``).  δ is the motion of the second end minus that of the first.
 
-    The legacy dense form still works: ``Element(name, kind, value, dof_vector, base_vector,
-    ends, torsional)`` and the read-only properties :attr:`dof_vector` (n_dof,) and
-    :attr:`base_vector` (n_base,), expanded on demand (deprecated: prefer the sparse fields
-    or :meth:`System.deformation_matrices`, which stay O(nnz) for large models).
+    Parameters
+    ----------
+    name : str
+        The element's name (an output name of the time and frequency analyses).
+    kind : str
+        ``"spring"`` or ``"damper"``.
+    value : float
+        Stiffness (N/m, or N·m/rad for a torsional spring) or damping coefficient
+        (N·s/m, N·m·s/rad).
+    dof_vector, base_vector : (n_dof,) and (n_base,) array, optional
+        The legacy dense form of g and h (deprecated: prefer the sparse fields or
+        :meth:`System.deformation_matrices`, which stay O(nnz) for large models).
+    ends : tuple of str, optional
+        The two attachment names as the user wrote them.
+    torsional : bool, optional
+        Marks rotational elements.
+    dof_indices, dof_coefficients : array of int and array of float, optional
+        The non-zeros of g.
+    base_indices, base_coefficients : array of int and array of float, optional
+        The non-zeros of h.
+    n_dof, n_base : int, optional
+        Sizes of q and u (needed with the sparse form).
+
+    Raises
+    ------
+    ModelError
+        An unknown ``kind``, or g (h) given neither densely nor as indices and coefficients
+    of the same length.
+
+    Notes
+    -----
+    The element contributes K += k g gᵀ and K_b += −k g hᵀ (dampers likewise to C, C_b); see
+    :class:`System`.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> s = vl.load_model("quarter-car-2dof")
+    >>> tyre = s.element("tyre")
+    >>> tyre.kind, tyre.value, tyre.ends
+    ('spring', 160000.0, ('wheel', 'road'))
+    >>> tyre.dof_coefficients.tolist(), tyre.base_coefficients.tolist()   # δ = u_road − q_wheel
+    ([-1.0], [1.0])
     """
 
     name: str

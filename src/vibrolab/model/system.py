@@ -57,33 +57,67 @@ def _is_sparse(a) -> bool:
 
 @dataclass(frozen=True)
 class System:
-    """A linear lumped system.  Frozen: use :meth:`replace` to make a changed copy.
+    """A linear lumped system M q'' + C q' + K q = F(t) + K_b u(t) + C_b u'(t).
 
-    Attributes
+    Frozen: use :meth:`replace` to make a changed copy.  Usually made by :class:`Model`,
+    :func:`load_model` or :meth:`System.from_matrices` rather than directly.
+
+    Parameters
     ----------
     dofs : tuple of str
-        Labels of the generalised coordinates; the vocabulary of every result.
-    mass_matrix, stiffness_matrix, damping_matrix : (n_dof, n_dof) arrays (or scipy.sparse)
-        SI units.  ``damping_matrix`` may be non-symmetric (gyroscopic terms).
-    dof_kinds : tuple of str
-        ``"translation"`` (m) or ``"rotation"`` (rad) per dof.
-    bases : tuple of str
-        Names of prescribed base-motion inputs (``"road"``, ``"ground_motion"``).
-    base_stiffness, base_damping : (n_dof, n_base) arrays
-        How base displacement and velocity enter the right-hand side.
-    elements : sequence of Element
+        Labels of the generalised coordinates q; the vocabulary of every result.
+    mass_matrix, stiffness_matrix : (n_dof, n_dof) array or scipy.sparse matrix
+        M (kg, kg·m²) and K (N/m, N·m/rad), SI units.
+    damping_matrix : (n_dof, n_dof) array or scipy.sparse matrix, optional
+        C (N·s/m); may be non-symmetric (gyroscopic terms).  None means undamped.
+    dof_kinds : tuple of str, optional
+        ``"translation"`` (m) or ``"rotation"`` (rad) per dof (default all translations).
+    bases : tuple of str, optional
+        Names of prescribed base-motion inputs u (``"road"``, ``"ground_motion"``).
+    base_stiffness, base_damping : (n_dof, n_base) array, optional
+        K_b and C_b: how base displacement and velocity enter the right-hand side.
+    elements : sequence of Element, optional
         The springs and dampers, for derived outputs (element force, relative travel); a
         tuple, or a compact :class:`~vibrolab.model.elements.ElementTable` from the builder.
-    matrix_elements : tuple of MatrixElement
-        Elements given by local matrices (beams, gyroscopic couplings), already in M, C, K.
-    points : mapping name -> (n_dof,) array
+    points : mapping of str to (n_dof,) array, optional
         Named attachment points whose displacement is ``points[name] @ q``.
-    modal_damping_ratios : (n_dof,) array or None
+    modal_damping_ratios : (n_dof,) array, optional
         Set when damping was specified per mode; ``damping_matrix`` is then the equivalent
         C = M Φ diag(2 ζ ω) Φᵀ M and analysis may use the ratios directly.
-    parameters : mapping
-        The named parameters the model was built from (for ``--set`` overrides, export and
-        display), SI values.
+    name : str, optional
+        A display name.
+    parameters : mapping of str to float, optional
+        The named parameters the model was built from (for overrides, export and display),
+        SI values.
+    metadata : mapping, optional
+        Anything else the model file said (``kind = "vehicle"``, comfort dofs, ...).
+    matrix_elements : tuple of MatrixElement, optional
+        Elements given by local matrices (beams, gyroscopic couplings), already in M, C, K.
+
+    Raises
+    ------
+    ModelError
+        Matrices of inconsistent shapes, non-finite entries, or labels that repeat.
+
+    Notes
+    -----
+    Each spring or damper has the deformation δ = g·q + h·u; with V = ½ k δ² and
+    D = ½ c δ'², Lagrange's equations give K += k g gᵀ and K_b += −k g hᵀ (C, C_b likewise)
+    (Rao, *Mechanical Vibrations*, 6th ed., §6.4–§6.5; Meirovitch, *Fundamentals of
+    Vibrations*, §6.2).
+
+    Examples
+    --------
+    Two unit masses between three 1 kN/m springs: ω² = k/m and 3k/m.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> k = 1000.0
+    >>> s = vl.System.from_matrices(np.eye(2), [[2 * k, -k], [-k, 2 * k]])
+    >>> s.dofs, s.n_dof
+    (('q1', 'q2'), 2)
+    >>> vl.modal_analysis(s).natural_frequencies.round(3).tolist()   # √1000, √3000 rad/s
+    [31.623, 54.772]
     """
 
     dofs: tuple[str, ...]
@@ -172,7 +206,38 @@ class System:
     ) -> "System":
         """A System straight from M, K (and C) as an FE program or a textbook gives them.
 
-        Scalars are accepted for a single dof.  ``dofs`` defaults to ``q1 … qn``.
+        Parameters
+        ----------
+        mass, stiffness : (n, n) array_like or float
+            M (kg) and K (N/m); scalars are accepted for a single dof.
+        damping : (n, n) array_like or float, optional
+            C (N·s/m); None means undamped.
+        dofs : sequence of str, optional
+            Labels; default ``q1 … qn``.
+        name : str, optional
+            A display name.
+        dof_kinds : sequence of str, optional
+            ``"translation"`` or ``"rotation"`` per dof.
+        bases : sequence of str, optional
+            Names of base inputs, with ``base_stiffness``/``base_damping`` (n, n_base) arrays.
+        base_stiffness, base_damping : (n, n_base) array_like, optional
+            K_b and C_b.
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ModelError
+            Matrices that are not square, of different sizes, or a wrong number of labels.
+
+        Examples
+        --------
+        >>> import vibrolab as vl
+        >>> s = vl.System.from_matrices(2.0, 800.0, dofs=["x"])   # m = 2 kg, k = 800 N/m
+        >>> float(vl.modal_analysis(s).natural_frequencies[0])   # √(800/2) rad/s
+        20.0
         """
         mass = _as_matrix(mass, "mass")
         stiffness = _as_matrix(stiffness, "stiffness")
