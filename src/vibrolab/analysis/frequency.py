@@ -44,10 +44,34 @@ MAX_MODAL_DOFS = 1500
 
 @dataclass(frozen=True)
 class FrequencyResponse:
-    """Complex FRF matrix ``values`` (n_outputs, n_inputs, n_frequencies).
+    """A complex FRF matrix over frequency, returned by :func:`frequency_response`.
 
-    ``units`` is one string when every pair has the same unit, else a nested list
-    (n_outputs × n_inputs).  ``method`` names the exact solver path that produced it.
+    Parameters
+    ----------
+    frequency_hz : (n_f,) ndarray
+        Frequencies, Hz.
+    values : (n_outputs, n_inputs, n_f) complex ndarray
+        The FRFs; ``frf[output, input]`` gives one (n_f,) row.
+    inputs, outputs : tuple of str
+        The names of the columns and rows.
+    quantity : str
+        ``"receptance"``, ``"mobility"`` or ``"accelerance"``.
+    units : str or list of list of str
+        One string when every pair has the same unit, else a nested list
+        (n_outputs × n_inputs); :meth:`unit` gives one pair's.
+    method : str, optional
+        The exact solver path that produced it.
+    model_name : str, optional
+        The model's name.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> frf = vl.frequency_response(vl.load_model("quarter-car-2dof"), [0.0, 1.0], inputs=["road"])
+    >>> frf.outputs, frf.inputs, frf.unit("body", "road")
+    (('body', 'wheel'), ('road',), 'm/m')
+    >>> float(abs(frf["body", "road"][0]))       # a static road lift moves the body as much
+    1.0
     """
 
     frequency_hz: np.ndarray
@@ -368,15 +392,57 @@ def frequency_response(
     quantity: str = "receptance",
     method: str = "auto",
 ) -> FrequencyResponse:
-    """FRF matrix of ``system`` at ``frequency_hz`` (Hz), shaped (n_outputs, n_inputs, n_f).
+    """FRF matrix of a system at the given frequencies.
 
-    ``inputs``: dof labels (unit force/moment) and base names (unit base displacement);
-    ``outputs``: dof labels, point names and element names (element deformation).  Both
-    default to every dof.  ``quantity``: ``"receptance"``, ``"mobility"`` or ``"accelerance"``.
-    ``method``: ``"auto"`` (the fastest exact path for the structure) or one of
-    ``"direct"`` (dense reference), ``"banded"``, ``"banded-loop"``, ``"sparse"``,
-    ``"modal"`` (proportional damping only), ``"modal-lowrank"``, ``"state-space"``
-    (complex modes; exact for a diagonalisable state matrix).
+    Parameters
+    ----------
+    system : System
+        The linear model.
+    frequency_hz : array_like
+        Frequencies f, Hz (finite, >= 0), shape (n_f,).
+    inputs : sequence of str, optional
+        Dof labels (unit force or moment) and base names (unit base displacement).
+        Default: every dof.
+    outputs : sequence of str, optional
+        Dof labels, point names and element names (element deformation).  Default: every dof.
+    quantity : str, optional
+        ``"receptance"`` (m/N), ``"mobility"`` (m/s/N) or ``"accelerance"`` (m/s²/N).
+    method : str, optional
+        ``"auto"`` (the fastest exact path for the structure) or one of ``"direct"`` (dense
+        reference), ``"banded"``, ``"banded-loop"``, ``"sparse"``, ``"modal"`` (proportional
+        damping only), ``"modal-lowrank"``, ``"state-space"`` (complex modes).
+
+    Returns
+    -------
+    FrequencyResponse
+        Complex ``values`` shaped (n_outputs, n_inputs, n_f).
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``quantity``/``method``, a method that does not suit the model, or
+        frequencies that are negative, non-finite or not 1-D.
+    ModelError
+        An unknown input or output name.
+
+    Notes
+    -----
+    H(ω) = (K − ω²M + iωC)⁻¹ (Ewins, *Modal Testing*, 2nd ed., §2.3; Rao, *Mechanical
+    Vibrations*, 6th ed., §6.14); mobility is iωH and accelerance −ω²H (Ewins §2.1).
+
+    Examples
+    --------
+    An SDOF m = 1 kg, k = 400 N/m, c = 4 N·s/m (ωn = 20 rad/s, ζ = 0.1): H(0) = 1/k and
+    the amplitude at ωn is 1/(c ωn).
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, damping=4.0, dofs=["x"])
+    >>> frf = vl.frequency_response(s, [0.0, 20.0 / (2 * math.pi)])
+    >>> frf.values.shape, frf.unit("x", "x")
+    ((1, 1, 2), 'm/N')
+    >>> abs(frf["x", "x"]).round(6).tolist()
+    [0.0025, 0.0125]
     """
     if quantity not in QUANTITIES:
         raise ParameterError(f"quantity must be one of {list(QUANTITIES)}, got {quantity!r}")

@@ -61,18 +61,55 @@ MAX_ALL_MODES = 20000
 class ModalResult:
     """Natural frequencies, mode shapes (columns) and modal quantities of a System.
 
-    Arrays over modes are ascending in natural frequency.  ``mode_shapes`` are mass-normalised
-    (φᵀMφ = 1); ``mode_shapes_display`` are scaled to unit maximum magnitude with the largest
-    component positive, and ``modal_masses``/``modal_stiffnesses`` refer to these display shapes
-    (kg for translations, kg·m² for rotations).  ``participation_factors`` and
-    ``effective_modal_masses`` are (n_modes, n_excitations), one column per
-    ``excitation_directions`` entry (each base input, or ``"rigid translation"``).
+    Returned by :func:`modal_analysis`.  Arrays over modes are ascending in natural frequency.
 
-    For non-proportional damping (``is_complex``) the frequencies and damping ratios come from
-    the complex eigenvalues (``eigenvalues``, one per conjugate pair, plus real ones for
-    overdamped motion), ``complex_mode_shapes`` (n_dof, n_modes) are the displacement parts of
-    the state-space eigenvectors scaled so that their largest component is 1, and
-    ``mode_shapes``/``modal_masses``/... describe the undamped (real) modes of K and M.
+    Parameters
+    ----------
+    dofs : tuple of str
+        The dof labels (rows of the mode shapes).
+    natural_frequencies : (n_modes,) ndarray
+        ω_i, rad/s (``natural_frequencies_hz`` in Hz).
+    damping_ratios : (n_modes,) ndarray
+        ζ_i, dimensionless.
+    mode_shapes : (n_dof, n_modes) ndarray
+        Mass-normalised (φᵀMφ = 1); ``mode_shapes_display`` are scaled to unit maximum
+        magnitude with the largest component positive.
+    modal_stiffnesses, modal_masses : (n_modes,) ndarray
+        Of the display shapes (N/m and kg for translations, N·m/rad and kg·m² for rotations).
+    participation_factors, effective_modal_masses : (n_modes, n_excitations) ndarray
+        One column per ``excitation_directions`` entry.
+    excitation_directions : tuple of str
+        Each base input, or ``"rigid translation"``.
+    n_rigid_body_modes : int
+        Modes with ω = 0.
+    method : str
+        The solver path used.
+    dof_kinds : tuple of str, optional
+        ``"translation"`` or ``"rotation"`` per dof.
+    undamped_natural_frequencies : (n_modes,) ndarray, optional
+        ω of K and M alone (rad/s), where damping changes the frequencies.
+    is_complex : bool, optional
+        True for non-proportional damping: frequencies and ratios then come from the complex
+        eigenvalues, and ``mode_shapes``/``modal_masses``/... describe the undamped modes.
+    eigenvalues : ndarray, optional
+        State-space eigenvalues λ (1/s), one per conjugate pair plus real ones (overdamped).
+    complex_mode_shapes : (n_dof, n_modes) ndarray, optional
+        Displacement parts of the state-space eigenvectors, largest component 1.
+    damped_natural_frequencies : (n_modes,) ndarray, optional
+        ω_d = Im λ, rad/s.
+    model_name : str, optional
+        The model's name.
+    meta : dict, optional
+        Solver details.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> r = vl.modal_analysis(vl.System.from_matrices(2.0, 800.0, dofs=["x"]))
+    >>> r.n_modes, float(r.natural_frequencies[0]), round(float(r.natural_frequencies_hz[0]), 4)
+    (1, 20.0, 3.1831)
+    >>> round(float(r.mode_shapes[0, 0]), 4)               # 1/√m
+    0.7071
     """
 
     dofs: tuple[str, ...]
@@ -244,11 +281,54 @@ def influence_vectors(system):
 
 # ---------------------------------------------------------------------------- main entry
 def modal_analysis(system, *, n_modes: int | None = None, method: str = "auto") -> ModalResult:
-    """Natural frequencies, mode shapes, modal masses and damping ratios of ``system``.
+    """Natural frequencies, mode shapes, modal masses and damping ratios of a system.
 
-    ``n_modes`` limits the result to the lowest modes (sparse models then use ARPACK).
-    ``method``: ``"auto"`` (fastest exact solver for the structure), ``"dense"``,
-    ``"tridiagonal"``, ``"sparse"``, or ``"state-space"`` (force complex modes).
+    Parameters
+    ----------
+    system : System
+        The linear model.
+    n_modes : int, optional
+        Keep only the lowest ``n_modes`` modes (sparse models then use ARPACK).  Default: all.
+    method : str, optional
+        ``"auto"`` (fastest exact solver for the structure), ``"dense"``, ``"tridiagonal"``,
+        ``"sparse"``, or ``"state-space"`` (force complex modes).
+
+    Returns
+    -------
+    ModalResult
+        Frequencies (rad/s and Hz) ascending, mass-normalised mode shapes (n_dof, n_modes),
+        modal masses, damping ratios, participation factors.
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``method`` or an ``n_modes`` that is not a positive integer.
+    ModelError
+        A mass matrix that is not positive definite.
+    SolverError
+        An eigensolver that did not converge.
+
+    Notes
+    -----
+    Undamped modes solve K φ = ω² M φ (Rao, *Mechanical Vibrations*, 6th ed., §6.10); with
+    proportional damping ζ_i = φ_iᵀ C φ_i/(2 ω_i) (Chopra, *Dynamics of Structures*, 4th ed.,
+    §12.4).  Non-proportional damping gives complex modes from the state-space eigenproblem
+    (Inman, *Engineering Vibration*, 4th ed., §4.9): ω_i = |λ_i|, ζ_i = −Re λ_i/|λ_i|.
+
+    Examples
+    --------
+    Two unit masses between three 1 kN/m springs, C = K/1000 (so ζ_i = ω_i/2000):
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> K = [[2000.0, -1000.0], [-1000.0, 2000.0]]
+    >>> r = vl.modal_analysis(vl.System.from_matrices(np.eye(2), K, damping=np.array(K) / 1000))
+    >>> r.natural_frequencies.round(3).tolist()          # √1000, √3000 rad/s
+    [31.623, 54.772]
+    >>> r.damping_ratios.round(4).tolist()
+    [0.0158, 0.0274]
+    >>> np.abs(r.mode_shapes).round(4).tolist()          # (1, ±1)/√2, mass-normalised
+    [[0.7071, 0.7071], [0.7071, 0.7071]]
     """
     if method not in METHODS:
         raise ParameterError(f"method must be one of {METHODS}, got {method!r}")

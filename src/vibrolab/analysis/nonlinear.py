@@ -115,7 +115,43 @@ class NonlinearElement:
 
 @dataclass(frozen=True)
 class CubicSpring(NonlinearElement):
-    """Duffing spring f = k1 δ + k3 δ³ (k1 adds to any linear spring already there)."""
+    """A Duffing spring f = k1 δ + k3 δ³ (k1 adds to any linear spring already there).
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    k3 : float, optional
+        Cubic coefficient, N/m³ (negative softens).
+    k1 : float, optional
+        Added linear stiffness, N/m.
+
+    Raises
+    ------
+    ModelError
+        From :func:`simulate_nonlinear`: an ``on`` that is neither an element nor a dof.
+
+    Notes
+    -----
+    Duffing oscillator (Nayfeh & Mook, *Nonlinear Oscillations*, §4.1).  The force is taken
+    relative to δ = 0, so the linear equilibrium stays one.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    Energy is conserved: ½ m v_max² = ½ k x0² + ¼ k3 x0⁴, so x0 = 10 mm and k3 = 4e6 N/m³
+    give v_max = √0.06 m/s.
+
+    >>> r = vl.simulate_nonlinear(s, np.linspace(0.0, 0.5, 501), initial_displacement={"x": 0.01},
+    ...                           nonlinear_elements=[vl.CubicSpring(on="x", k3=4e6)])
+    >>> round(float(abs(r.velocity[0]).max()), 4), round(0.06 ** 0.5, 4)
+    (0.2449, 0.2449)
+    """
 
     k3: float = 0.0
     k1: float = 0.0
@@ -127,8 +163,45 @@ class CubicSpring(NonlinearElement):
 
 @dataclass(frozen=True)
 class PiecewiseLinearSpring(NonlinearElement):
-    """Stiffness ``stiffnesses[i]`` between ``breakpoints[i-1]`` and ``breakpoints[i]``
-    (len(stiffnesses) = len(breakpoints) + 1, breakpoints increasing, in m); f(0) = 0."""
+    """A piecewise-linear spring: slope ``stiffnesses[i]`` between ``breakpoints[i-1]`` and ``breakpoints[i]``.
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    breakpoints : tuple of float
+        Deformations where the slope changes, m, increasing (1 to 60 of them).
+    stiffnesses : tuple of float
+        The slopes, N/m, one more than ``breakpoints``; f(0) = 0.
+
+    Raises
+    ------
+    ParameterError
+        From :func:`simulate_nonlinear`: breakpoints not increasing or not finite, or not one
+        stiffness more than breakpoints.
+
+    Notes
+    -----
+    Progressive springs and bump rubbers; f is continuous and f(0) = 0 (the force is taken
+    relative to δ = 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    A dead band of ±10 mm and 4 kN/m beyond it, on top of the 400 N/m spring; from 20 mm the
+    stored energy is ½·400·0.02² + ½·4000·0.01² = 0.28 J, so v_max = √0.56 m/s:
+
+    >>> spring = vl.PiecewiseLinearSpring(on="x", breakpoints=(-0.01, 0.01), stiffnesses=(4000.0, 0.0, 4000.0))
+    >>> r = vl.simulate_nonlinear(s, np.linspace(0.0, 0.5, 501), initial_displacement={"x": 0.02},
+    ...                           nonlinear_elements=[spring])
+    >>> round(float(abs(r.velocity[0]).max()), 4), round(0.56 ** 0.5, 4)
+    (0.7483, 0.7483)
+    """
 
     breakpoints: tuple = ()
     stiffnesses: tuple = ()
@@ -146,9 +219,52 @@ class PiecewiseLinearSpring(NonlinearElement):
 
 @dataclass(frozen=True)
 class Gap(NonlinearElement):
-    """Unilateral contact of stiffness k (and contact damping c) closing in compression
-    (δ < −gap) or extension (δ > gap).  Bump stop: gap > 0; preloaded tyre: gap = −static
-    deflection (it loses contact when the deformation reaches the static deflection)."""
+    """A unilateral contact of stiffness k (and contact damping c) that closes past a gap.
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    stiffness : float
+        Contact stiffness k, N/m (> 0).
+    gap : float, optional
+        Clearance, m: the contact closes at δ < −gap (compression) or δ > gap (extension).
+        Bump stop: gap > 0; preloaded tyre: gap = −static deflection (it loses contact when
+        the deformation reaches the static deflection).
+    damping : float, optional
+        Contact damping c, N·s/m (>= 0), active only while closed.
+    closes : str, optional
+        ``"compression"`` (default) or ``"extension"``.
+
+    Raises
+    ------
+    ParameterError
+        From :func:`simulate_nonlinear`: a negative or non-finite parameter.
+    ModelError
+        From :func:`simulate_nonlinear`: an ``on`` that is neither an element nor a dof.
+
+    Notes
+    -----
+    The contact never pulls: f = k (δ − gap) + c δ' while closed (extension), 0 when open,
+    taken relative to its value at δ = 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    A stop 10 mm away of 3.6 kN/m: from 20 mm the stored energy is
+    ½·400·0.02² + ½·3600·0.01² = 0.26 J, so v_max = √0.52 m/s:
+
+    >>> stop = vl.Gap(on="x", stiffness=3600.0, gap=0.01, closes="extension")
+    >>> r = vl.simulate_nonlinear(s, np.linspace(0.0, 0.5, 501), initial_displacement={"x": 0.02},
+    ...                           nonlinear_elements=[stop])
+    >>> round(float(abs(r.velocity[0]).max()), 3), round(0.52 ** 0.5, 3)
+    (0.721, 0.721)
+    """
 
     stiffness: float = 0.0
     gap: float = 0.0
@@ -169,7 +285,44 @@ Contact = Gap
 
 @dataclass(frozen=True)
 class CoulombFriction(NonlinearElement):
-    """f = F tanh(δ'/v_s): Coulomb friction of level F smoothed over |δ'| ≲ v_s."""
+    """Coulomb (dry) friction of level F, smoothed: f = F tanh(δ'/v_s).
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    force : float
+        Friction force F, N (>= 0).
+    smoothing_velocity : float, optional
+        v_s, m/s (> 0, default 1 mm/s): the law is smoothed over speeds of about v_s.
+
+    Raises
+    ------
+    ParameterError
+        From :func:`simulate_nonlinear`: a negative or non-finite parameter.
+    ModelError
+        From :func:`simulate_nonlinear`: an ``on`` that is neither an element nor a dof.
+
+    Notes
+    -----
+    The free vibration of an SDOF with Coulomb friction decays linearly, by 4F/k per cycle
+    (Rao, *Mechanical Vibrations*, 6th ed., §2.9).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    F = 0.4 N on k = 400 N/m removes 4F/k = 4 mm per period 2π/20 s:
+
+    >>> r = vl.simulate_nonlinear(s, np.array([0.0, 2 * np.pi / 20]), initial_displacement={"x": 0.05},
+    ...                           nonlinear_elements=[vl.CoulombFriction(on="x", force=0.4, smoothing_velocity=1e-4)])
+    >>> round(float(r["x"][-1]), 5)
+    0.046
+    """
 
     force: float = 0.0
     smoothing_velocity: float = 1e-3
@@ -181,7 +334,46 @@ class CoulombFriction(NonlinearElement):
 
 @dataclass(frozen=True)
 class BilinearDamper(NonlinearElement):
-    """c_rebound δ' in extension (δ' > 0), c_jounce δ' in compression."""
+    """A damper with different rates in extension (rebound) and compression (jounce).
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    rebound : float, optional
+        c_rebound, N·s/m (>= 0), for δ' > 0.
+    jounce : float, optional
+        c_jounce, N·s/m (>= 0), for δ' < 0.
+
+    Raises
+    ------
+    ParameterError
+        From :func:`simulate_nonlinear`: a negative or non-finite parameter.
+    ModelError
+        From :func:`simulate_nonlinear`: an ``on`` that is neither an element nor a dof.
+
+    Notes
+    -----
+    f = c_rebound δ' for δ' > 0, c_jounce δ' otherwise (vehicle dampers are usually stiffer
+    in rebound).  Equal rates make it a linear damper, whose free decay over one damped
+    period is e^(−ζωn τd) (Rao, *Mechanical Vibrations*, 6th ed., §2.6).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    Equal rates of 4 N·s/m (ζ = 0.1): after one damped period x = x0 e^(−2 τd):
+
+    >>> tau_d = 2 * np.pi / (20 * np.sqrt(0.99))
+    >>> r = vl.simulate_nonlinear(s, np.array([0.0, tau_d]), initial_displacement={"x": 0.01},
+    ...                           nonlinear_elements=[vl.BilinearDamper(on="x", rebound=4.0, jounce=4.0)])
+    >>> round(float(r["x"][-1]), 6), round(float(0.01 * np.exp(-2 * tau_d)), 6)
+    (0.005318, 0.005318)
+    """
 
     rebound: float = 0.0
     jounce: float = 0.0
@@ -193,7 +385,43 @@ class BilinearDamper(NonlinearElement):
 
 @dataclass(frozen=True)
 class QuadraticDamper(NonlinearElement):
-    """f = c2 |δ'| δ' (N·s²/m²)."""
+    """A quadratic (orifice) damper f = c2 ``abs(δ')`` δ'.
+
+    Parameters
+    ----------
+    on, name, replace, dof_vector, base_vector : optional
+        Where it acts, as for every nonlinear element (see :func:`simulate_nonlinear`): an
+        element name, a dof, a pair of dofs, or explicit g and h; its output name; whether it
+        replaces the linear element named ``on``.
+    coefficient : float, optional
+        c2, N·s²/m² (>= 0).
+
+    Raises
+    ------
+    ParameterError
+        From :func:`simulate_nonlinear`: a negative or non-finite parameter.
+    ModelError
+        From :func:`simulate_nonlinear`: an ``on`` that is neither an element nor a dof.
+
+    Notes
+    -----
+    Orifice flow: the force grows with the square of the speed.  A free mass pushed by a
+    constant F reaches v(t) = √(F/c2) tanh(t √(F c2)/m).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])     # m = 1 kg, k = 400 N/m
+
+    A free 1 kg mass pushed by 4 N against c2 = 1 N·s²/m²: v(1 s) = 2 tanh 2 m/s.
+
+    >>> free = vl.System.from_matrices(1.0, 0.0, dofs=["x"])
+    >>> r = vl.simulate_nonlinear(free, np.array([0.0, 1.0]), forces={"x": 4.0},
+    ...                           nonlinear_elements=[vl.QuadraticDamper(on="x", coefficient=1.0)])
+    >>> round(float(r.velocity[0, -1]), 5), round(float(2 * np.tanh(2.0)), 5)
+    (1.92806, 1.92806)
+    """
 
     coefficient: float = 0.0
     kind = QUADRATIC
@@ -247,13 +475,67 @@ def simulate_nonlinear(system, time, *, nonlinear_elements=(), forces=None, base
                        max_step=None, hold="linear"):
     """Time response of a linear system plus nonlinear elements (adaptive Dormand–Prince 5(4)).
 
-    ``time`` is the output axis (need not be uniform).  ``forces`` / ``base`` as in
-    :func:`vibrolab.analysis.time.simulate`; shapes from :mod:`excitation` are evaluated
-    exactly in compiled code, arrays and other callables are sampled on ``time`` and held
-    piecewise-linear (base acceleration inputs are not supported here: give displacement).
-    ``rtol``/``atol`` set the local error tolerance (atol in SI units of the state);
-    ``max_steps`` bounds the work: beyond it a :class:`SolverError` is raised.
-    Outputs: element names (linear or nonlinear) give ``.deformation``/``.force``.
+    Parameters
+    ----------
+    system : System
+        The linear part.
+    time : (n_time,) array_like
+        Output times, s (increasing; need not be uniform).
+    nonlinear_elements : sequence, optional
+        :class:`CubicSpring`, :class:`PiecewiseLinearSpring`, :class:`Gap`,
+        :class:`CoulombFriction`, :class:`BilinearDamper`, :class:`QuadraticDamper`.  With
+        none, the exact linear solver is used.
+    forces, base : dict, optional
+        As in :func:`simulate`; shapes from :func:`parse_excitation` are evaluated exactly in
+        compiled code, arrays and other callables are sampled on ``time`` and held
+        piecewise-linear (base accelerations are not supported here: give displacement).
+    initial_displacement, initial_velocity : dict or (n_dof,) array_like, optional
+        ``{dof: value}``, m and m/s.  Default: rest.
+    outputs : sequence of str, optional
+        Element names (linear or nonlinear) give ``.deformation``/``.force``.
+    rtol, atol : float, optional
+        Local error tolerances (atol in SI units of the state).
+    max_steps : int, optional
+        Bound on the work: beyond it a :class:`SolverError` is raised.
+    max_step : float, optional
+        Largest step, s.
+    hold : str, optional
+        ``"linear"`` or ``"zoh"`` for sampled inputs.
+
+    Returns
+    -------
+    TimeResponse
+
+    Raises
+    ------
+    SolverError
+        More than ``max_steps`` steps, or a step size that underflows.
+    ParameterError
+        Bad tolerances or element parameters.
+    ModelError
+        An element placed on an unknown name.
+
+    Notes
+    -----
+    Dormand & Prince, "A family of embedded Runge–Kutta formulae", J. Comput. Appl. Math.
+    6 (1980); Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I*, §II.4–5
+    (step control and dense output).  Each element force acts on δ = g·q + h·u; the
+    generalised force on the dofs is −f g.  An element's ``on`` is the name of an element of
+    the system (its g and h are used; ``replace=True`` removes that linear element so the
+    nonlinear law takes its place), a dof label (δ = q, to ground), a pair ``(first, second)``
+    of dofs (δ = q_second − q_first), or explicit ``dof_vector=``/``base_vector=``.
+
+    Examples
+    --------
+    A hardening spring: from x0 = 10 mm the energy ½ k x0² + ¼ k3 x0⁴ = 0.03 J is conserved.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])
+    >>> r = vl.simulate_nonlinear(s, np.linspace(0.0, 0.5, 501), initial_displacement={"x": 0.01},
+    ...                           nonlinear_elements=[vl.CubicSpring(on="x", k3=4e6)])
+    >>> round(float(abs(r.velocity[0]).max()), 4), round(0.06 ** 0.5, 4)
+    (0.2449, 0.2449)
     """
     from ._inputs import _check_initial, check_time
     from .time import simulate

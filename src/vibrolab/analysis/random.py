@@ -144,7 +144,30 @@ def delayed_input_psd(frequency_hz, psd, delays, *, groups=None, cross_coherence
 
 @dataclass(frozen=True)
 class RandomResponse:
-    """Response auto-PSDs (one-sided, per Hz) and r.m.s. values of the named outputs."""
+    """Response auto-PSDs and r.m.s. values of the named outputs, from :func:`random_response`.
+
+    Parameters
+    ----------
+    outputs : tuple of str
+        The output names; ``result[name]`` is that output's r.m.s.
+    frequency_hz : (n_f,) ndarray
+        Frequencies, Hz.
+    psd : (n_out, n_f) ndarray
+        One-sided PSDs per Hz (m²/Hz for displacements).
+    rms : (n_out,) ndarray
+        √∫ psd df.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> f = np.linspace(0.0, 50.0, 5001)
+    >>> r = vl.random_response(vl.load_model("quarter-car-2dof"), f, np.full(f.size, 1e-6))
+    >>> r.outputs, r.psd.shape
+    (('body', 'wheel'), (2, 5001))
+    >>> (r.psd[:, 0] / 1e-6).round(6).tolist()     # at 0 Hz both masses follow the road
+    [1.0, 1.0]
+    """
 
     outputs: tuple[str, ...]
     frequency_hz: np.ndarray
@@ -184,12 +207,57 @@ class RandomResponse:
 
 
 def random_response(system, frequency_hz, input_psd, *, inputs=None, outputs=None, frf=None) -> RandomResponse:
-    """Response PSDs and r.m.s. of ``outputs`` for base inputs with cross-PSD ``input_psd``.
+    """Response PSDs and r.m.s. values of a system driven by stationary random base motion.
 
-    ``input_psd``: (n_in, n_in, n_f) cross-PSD matrix, or (n_in, n_f) uncorrelated auto-PSDs,
-    or (n_f,) for one input; one-sided, per Hz, in m²/Hz of base displacement.
-    ``frf`` (n_out, n_in, n_f) may be given to skip the FRF evaluation.  The r.m.s. is the
-    trapezoid integral over the given frequency grid (make it fine near resonances).
+    Parameters
+    ----------
+    system : System
+        The linear model, with base inputs.
+    frequency_hz : (n_f,) array_like
+        Frequency grid, Hz (make it fine near resonances).
+    input_psd : ndarray
+        One-sided base-displacement PSD, m²/Hz: an (n_in, n_in, n_f) cross-PSD matrix, an
+        (n_in, n_f) array of uncorrelated auto-PSDs, or (n_f,) for one input.
+    inputs : sequence of str, optional
+        Base names (default: every base of the system).
+    outputs : sequence of str, optional
+        As in :func:`frequency_response` (default: every dof).
+    frf : (n_out, n_in, n_f) ndarray, optional
+        A precomputed FRF, to skip its evaluation.
+
+    Returns
+    -------
+    RandomResponse
+        Output PSDs (n_out, n_f) and r.m.s. values (n_out,).
+
+    Raises
+    ------
+    ParameterError
+        A frequency grid that is not increasing and non-negative, an ``input_psd`` of the
+        wrong shape, or an output quantity that does not exist.
+    ModelError
+        An unknown output name.
+
+    Notes
+    -----
+    G_y(f) = H(f) G_u(f) H(f)ᴴ and σ² = ∫ G_y df by the trapezoid rule over the given grid
+    (Newland, *An Introduction to Random Vibrations, Spectral and Wavelet Analysis*, 3rd ed.,
+    ch. 7).
+
+    Examples
+    --------
+    A mass on a 400 N/m spring to the base and a 4 N·s/m damper to ground: x/u = k/(k − mω² +
+    icω), so σ² = G0 ∫|H|² df = G0 k/(4c) = 25 G0 for a white G0.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> m = vl.Model("base-driven")
+    >>> m.add_mass("x", 1.0), m.add_base("u"), m.add_spring("k", ("u", "x"), 400.0), m.add_damper("c", ("x", "ground"), 4.0)
+    ('x', 'u', 'k', 'c')
+    >>> f = np.linspace(0.0, 300.0, 30001)
+    >>> r = vl.random_response(m.build(), f, np.full(f.size, 1e-6))
+    >>> r.outputs, round(r["x"], 5), round((25 * 1e-6) ** 0.5, 5)
+    (('x',), 0.005, 0.005)
     """
     f = np.asarray(frequency_hz, dtype=float)
     if f.ndim != 1 or f.size < 2 or np.any(np.diff(f) <= 0) or f[0] < 0:

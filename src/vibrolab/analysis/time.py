@@ -140,14 +140,50 @@ def _van_loan_dense(A, B, dt, order):
 
 # ---------------------------------------------------------------------------- solver
 class LinearSolver:
-    """Exact solver built once per (system, dt); ``solve`` runs many loads.
+    """Exact linear time solver built once per (system, dt); :meth:`solve` runs many loads.
 
-    >>> solver = LinearSolver(system, 1e-3)                    # doctest: +SKIP
-    >>> r = solver.solve(forces={"body": f}, initial_displacement={"body": 0.01})
+    Parameters
+    ----------
+    system : System
+        The linear model.
+    dt : float
+        Time step, s (> 0).
+    hold : str, optional
+        ``"linear"`` (piecewise-linear input) or ``"zoh"`` (piecewise-constant).
+    outputs : sequence of str, optional
+        Derived outputs (element names, rigid-body points, bases / ``"ground"`` for the
+        transmitted force).
+    path : str, optional
+        ``"modal"`` (proportional damping, per-mode recurrence), ``"state-space"``
+        (non-proportional damping) or ``"auto"`` (picks).
+    warn : bool, optional
+        Warn (:class:`~vibrolab.exceptions.VibrolabWarning`) when dt is coarse for a mode.
 
-    ``path`` is ``"modal"`` (proportional damping, per-mode recurrence) or ``"state-space"``
-    (non-proportional damping); ``path="auto"`` picks.  ``outputs`` lists derived outputs
-    (element names, rigid-body points, bases / ``"ground"`` for transmitted force).
+    Raises
+    ------
+    SignalError
+        A non-positive dt or an unknown ``path``.
+    ModelError
+        ``path="modal"`` for a model without proportional damping.
+
+    Notes
+    -----
+    Same recurrences as :func:`simulate`, whose coefficients are computed here once (Van
+    Loan, 1978), so that many loads cost one compiled loop each.
+
+    Examples
+    --------
+    A step force F = 4 N on m = 1 kg, k = 400 N/m: x = (F/k)(1 − cos 20t).
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> solver = vl.LinearSolver(vl.System.from_matrices(1.0, 400.0, dofs=["x"]), 1e-3)
+    >>> r = solver.solve(forces={"x": vl.Step(4.0)}, n_steps=1000)
+    >>> float(r.time[-1]), round(float(r["x"][500]), 6), round(0.01 * (1 - math.cos(10.0)), 6)
+    (1.0, 0.018391, 0.018391)
+    >>> r = solver.solve(initial_displacement={"x": 0.01}, n_steps=1000)   # the same solver again
+    >>> round(float(r["x"][500]), 7)
+    -0.0083907
     """
 
     def __init__(self, system, dt, *, hold="linear", outputs=None, path="auto", warn=True):
@@ -532,18 +568,68 @@ NONLINEAR_OPTIONS = ("rtol", "atol", "max_steps", "max_step")
 def simulate(system, time, *, forces=None, base=None, initial_displacement=None, initial_velocity=None,
              method="exact", outputs=None, hold="linear", nonlinear_elements=None, progress=None,
              **options) -> TimeResponse:
-    """Time response of ``system`` on the uniform time axis ``time`` (s).
+    """Time response of a linear system on a uniform time axis.
 
-    forces : dict {dof label: array | callable of t | number} or (n_dof, n_time) array, N (N·m)
-    base : dict {base name: displacement array | callable | {"acceleration": array}} (m, m/s²)
-    initial_displacement, initial_velocity : dict {dof: value} or (n_dof,) array
-    method : "exact" (modal recurrence for proportional damping, state-space exponential
-        otherwise), "modal", "state-space", "reference" (plain numpy, slow), or
-        "nonlinear" (``nonlinear_elements=[...]``, see ``analysis.nonlinear``)
-    outputs : derived outputs (element names, points, bases / "ground"), see ``_outputs``
-    hold : "linear" (piecewise-linear input between samples) or "zoh" (piecewise-constant)
+    Parameters
+    ----------
+    system : System
+        The linear model.
+    time : (n_time,) array_like
+        Uniform output times, s.
+    forces : dict or (n_dof, n_time) array_like, optional
+        ``{dof label: array | callable of t | number | excitation shape}``, N (N·m on
+        rotations); shapes from :func:`parse_excitation` (:class:`Harmonic`, :class:`Step`, ...).
+    base : dict, optional
+        ``{base name: displacement array | callable | shape | {"acceleration": array}}``,
+        m (m/s² for accelerations).
+    initial_displacement, initial_velocity : dict or (n_dof,) array_like, optional
+        ``{dof: value}``, m and m/s (rad, rad/s).  Default: rest.
+    method : str, optional
+        ``"exact"`` (modal recurrence for proportional damping, state-space exponential
+        otherwise), ``"modal"``, ``"state-space"``, ``"reference"`` (plain numpy, slow), or
+        ``"nonlinear"`` (with ``nonlinear_elements``, see :func:`simulate_nonlinear`).
+    outputs : sequence of str, optional
+        Derived outputs: element names (force, deformation), points, bases / ``"ground"``
+        (transmitted force).
+    hold : str, optional
+        ``"linear"`` (piecewise-linear input between samples) or ``"zoh"`` (piecewise-constant).
+    nonlinear_elements : sequence, optional
+        Passed to :func:`simulate_nonlinear` when given.
+    progress : callable, optional
+        Called as ``progress(samples_done, n_time)`` while the response is computed.
+    **options
+        Passed to :func:`simulate_nonlinear` (``rtol``, ``atol``, ...).
 
-    Returns a frozen :class:`TimeResponse`.
+    Returns
+    -------
+    TimeResponse
+        Displacement, velocity and acceleration (n_dof, n_time) and the derived outputs.
+
+    Raises
+    ------
+    SignalError
+        A non-uniform or too short time axis, or inputs of the wrong length.
+    ModelError
+        An unknown dof or base name, a method that does not suit the model.
+
+    Notes
+    -----
+    The response at the samples is the exact solution of M q'' + C q' + K q = F + K_b u + C_b u'
+    for the held input (no truncation error): modal recurrence (Meirovitch, *Fundamentals of
+    Vibrations*, §7.13; Chopra, *Dynamics of Structures*, §5.2 and §12.4) or the state-space
+    transition matrix by Van Loan's block exponential (IEEE Trans. Autom. Control 23(3), 1978).
+
+    Examples
+    --------
+    Free vibration of m = 1 kg, k = 400 N/m from 10 mm: x(t) = 0.01 cos 20t.
+
+    >>> import math
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])
+    >>> r = vl.simulate(s, np.linspace(0.0, 1.0, 1001), initial_displacement={"x": 0.01})
+    >>> round(float(r["x"][500]), 7), round(0.01 * math.cos(10.0), 7)
+    (-0.0083907, -0.0083907)
     """
     if method not in METHODS:
         raise SignalError(f"method: must be one of {METHODS}, got {method!r}")

@@ -23,16 +23,51 @@ class Deferred:
 
 @dataclass(frozen=True)
 class TimeResponse:
-    """The time response: arrays shaped (n_dof, n_time), time on the last axis.
+    """A time response: arrays shaped (n_dof, n_time), time on the last axis.
 
+    Returned by :func:`simulate`, :func:`simulate_nonlinear` and :meth:`LinearSolver.solve`.
     The solver may leave ``displacement``, ``velocity`` and ``acceleration`` deferred (kept
     as modal coordinates): each is formed on its first access and then kept, and
-    ``result["m3"]`` / :meth:`dof_response` form only the rows asked for.
-    :meth:`formed` says which are formed.
+    ``result["m3"]`` / :meth:`dof_response` form only the rows asked for; :meth:`formed`
+    says which are formed.
 
-    ``outputs`` maps derived-output names (``"suspension.force"``, ``"body.front.velocity"``,
-    ``"road.transmitted_force"``) to arrays of shape (n_time,).  SI units: m, m/s, m/s² for
-    translations, rad, rad/s, rad/s² for rotations; ``output_units`` names each output's unit.
+    Parameters
+    ----------
+    time : (n_time,) ndarray
+        Sample times, s.
+    dofs : tuple of str
+        Dof labels (rows).
+    displacement, velocity, acceleration : (n_dof, n_time) ndarray or None
+        m, m/s, m/s² for translations; rad, rad/s, rad/s² for rotations.
+    outputs : dict of str to (n_time,) ndarray, optional
+        Derived outputs (``"suspension.force"``, ``"body.front.velocity"``,
+        ``"road.transmitted_force"``).
+    output_units : dict of str to str, optional
+        The unit of each output.
+    dof_kinds : tuple of str, optional
+        ``"translation"`` or ``"rotation"`` per dof.
+    method, hold : str, optional
+        The solver path and the input hold used.
+    model : str, optional
+        The model's name.
+    info : dict, optional
+        Solver details.
+
+    Examples
+    --------
+    A 4 N step on a critically damped m = 1 kg, k = 400 N/m: x → F/k = 10 mm and the spring
+    carries the 4 N.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> m = vl.Model("sdof")
+    >>> m.add_mass("x", 1.0), m.add_spring("k", ("ground", "x"), 400.0), m.add_damper("c", ("ground", "x"), 40.0)
+    ('x', 'k', 'c')
+    >>> r = vl.simulate(m.build(), np.linspace(0.0, 1.0, 1001), forces={"x": vl.Step(4.0)}, outputs=["k"])
+    >>> r.displacement.shape, r.n_time, sorted(r.outputs), r.output_units["k.force"]
+    ((1, 1001), 1001, ['k.deformation', 'k.force'], 'N')
+    >>> round(float(r["x"][-1]), 6), round(float(r.outputs["k.force"][-1]), 4)
+    (0.01, 4.0)
     """
 
     time: np.ndarray
