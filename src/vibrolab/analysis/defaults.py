@@ -93,20 +93,93 @@ def _excitation_hz(value) -> float:
 
 
 def default_time_step(system, *, excitation_frequency_hz: float | None = None) -> float:
-    """dt (s): a twentieth of the period of the highest natural or excitation frequency."""
+    """Default time step: a twentieth of the period of the highest natural or excitation frequency.
+
+    Parameters
+    ----------
+    system : System
+        The model; all its natural frequencies are used.
+    excitation_frequency_hz : float, optional
+        The highest excitation frequency, Hz (>= 0).
+
+    Returns
+    -------
+    float
+        dt = 1/(20 f_max), s (1 ms when every mode is rigid and there is no excitation).
+
+    Raises
+    ------
+    ParameterError
+        A negative or non-finite ``excitation_frequency_hz``.
+
+    Notes
+    -----
+    Twenty samples per period resolve a harmonic's peak to cos(π/20) = 98.8 %.  The
+    frequencies solve K φ = ω² M φ (Rao, *Mechanical Vibrations*, 6th ed., §6.10).
+
+    Examples
+    --------
+    >>> import math
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(np.eye(2), [[2000.0, -1000.0], [-1000.0, 2000.0]])
+    >>> round(vl.default_time_step(s), 7), round(2 * math.pi / (20 * math.sqrt(3000.0)), 7)
+    (0.0057357, 0.0057357)
+    >>> vl.default_time_step(s, excitation_frequency_hz=50.0)   # 1/(20·50 Hz)
+    0.001
+    """
     fn = natural_frequencies_hz(system)
     top = max(float(fn[-1]) if fn.size else 0.0, _excitation_hz(excitation_frequency_hz))
     return 1.0 / (SAMPLES_PER_PERIOD * top) if top > 0 else RIGID_TIME_STEP_S
 
 
 def default_duration(system) -> float:
-    """Simulated time (s): ten periods of the lowest non-zero mode (1 s if all are rigid)."""
+    """Default simulated time: ten periods of the lowest non-zero mode.
+
+    Parameters
+    ----------
+    system : System
+        The model.
+
+    Returns
+    -------
+    float
+        10/f_1, s (1 s when every mode is rigid).
+
+    Examples
+    --------
+    >>> import math
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(np.eye(2), [[2000.0, -1000.0], [-1000.0, 2000.0]])
+    >>> round(vl.default_duration(s), 5), round(10 * 2 * math.pi / math.sqrt(1000.0), 5)
+    (1.98692, 1.98692)
+    """
     fn = natural_frequencies_hz(system)
     return PERIODS_OF_MODE_1 / float(fn[0]) if fn.size else RIGID_DURATION_S
 
 
 def default_frequency_range_hz(system) -> tuple[float, float]:
-    """(f_min, f_max) in Hz: a decade below the lowest, three times the highest mode."""
+    """Default frequency band: a decade below the lowest to three times the highest mode.
+
+    Parameters
+    ----------
+    system : System
+        The model.
+
+    Returns
+    -------
+    tuple of float
+        (f_min, f_max), Hz: (f_1/10, 3 f_n); (0.1, 100) when every mode is rigid.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(np.eye(2), [[2000.0, -1000.0], [-1000.0, 2000.0]])
+    >>> [round(f, 4) for f in vl.default_frequency_range_hz(s)]    # f = 5.0329, 8.7173 Hz
+    [0.5033, 26.1518]
+    """
     fn = natural_frequencies_hz(system)
     if fn.size == 0:
         return RIGID_BAND_HZ

@@ -47,7 +47,31 @@ class Excitation:
 
 @dataclass(frozen=True)
 class Harmonic(Excitation):
-    """A sin(ω t + phase) + offset; ``frequency`` in rad/s (phase π/2 gives a cosine)."""
+    """A harmonic input A sin(ωt + phase) + offset.
+
+    Callable on a time array (``shape(t) -> array``, SI units) wherever :func:`simulate`
+    takes a function of time; evaluated exactly by :func:`simulate_nonlinear`.
+
+    Parameters
+    ----------
+    amplitude : float
+        A, in the unit of the input (N, N·m, m).
+    frequency : float
+        ω, rad/s.
+    phase : float, optional
+        rad (π/2 gives a cosine).
+    offset : float, optional
+        A constant added, in the unit of the input.
+
+    Examples
+    --------
+    >>> import math
+    >>> import vibrolab as vl
+    >>> float(vl.Harmonic(2.0, 10.0)(math.pi / 20))              # 2 sin(π/2)
+    2.0
+    >>> float(vl.Harmonic(1.0, 10.0, phase=math.pi / 2)(0.0))      # a cosine
+    1.0
+    """
 
     amplitude: float
     frequency: float
@@ -65,6 +89,21 @@ class Harmonic(Excitation):
 
 @dataclass(frozen=True)
 class Step(Excitation):
+    """A step input: ``amplitude`` for t >= ``start``, 0 before.
+
+    Parameters
+    ----------
+    amplitude : float
+        In the unit of the input (N, N·m, m).
+    start : float, optional
+        s.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> vl.Step(3.0, start=0.5)([0.0, 0.5, 1.0]).tolist()
+    [0.0, 3.0, 3.0]
+    """
     amplitude: float
     start: float = 0.0
     code = CODE_STEP
@@ -92,7 +131,23 @@ class _TimedShape(Excitation):
 
 @dataclass(frozen=True)
 class Ramp(_TimedShape):
-    """Rises linearly from 0 to ``amplitude`` over ``duration``, then holds."""
+    """A ramp input: rises linearly from 0 to ``amplitude`` over ``duration``, then holds.
+
+    Parameters
+    ----------
+    amplitude : float
+        Final value, in the unit of the input.
+    duration : float
+        Rise time, s (> 0).
+    start : float, optional
+        s.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> vl.Ramp(2.0, duration=0.5)([0.0, 0.25, 1.0]).tolist()
+    [0.0, 1.0, 2.0]
+    """
 
     code = CODE_RAMP
 
@@ -103,6 +158,28 @@ class Ramp(_TimedShape):
 
 @dataclass(frozen=True)
 class RectangularPulse(_TimedShape):
+    """A rectangular pulse: ``amplitude`` for start <= t < start + duration, 0 elsewhere.
+
+    Parameters
+    ----------
+    amplitude : float
+        In the unit of the input.
+    duration : float
+        Pulse length, s (> 0).
+    start : float, optional
+        s.
+
+    Notes
+    -----
+    The shock response of an undamped SDOF to it is in Rao, *Mechanical Vibrations*, 6th
+    ed., §4.5 (response to a rectangular pulse).
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> vl.RectangularPulse(5.0, duration=0.1, start=0.2)([0.1, 0.25, 0.35]).tolist()
+    [0.0, 5.0, 0.0]
+    """
     code = CODE_RECT
 
     def __call__(self, t):
@@ -112,6 +189,23 @@ class RectangularPulse(_TimedShape):
 
 @dataclass(frozen=True)
 class HalfSinePulse(_TimedShape):
+    """A half-sine pulse A sin(π (t − start)/duration) on the pulse, 0 elsewhere.
+
+    Parameters
+    ----------
+    amplitude : float
+        Peak A, in the unit of the input.
+    duration : float
+        Pulse length, s (> 0).
+    start : float, optional
+        s.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> vl.HalfSinePulse(10.0, duration=0.2)([0.1, 0.3]).tolist()   # the peak at mid-pulse
+    [10.0, 0.0]
+    """
     code = CODE_HALFSINE
 
     def __call__(self, t):
@@ -122,9 +216,32 @@ class HalfSinePulse(_TimedShape):
 
 @dataclass(frozen=True)
 class Impulse(Excitation):
-    """An impulse I (N·s) at ``start``, as a one-sample pulse of height I/dt at the nearest
-    sample: its area under the piecewise-linear hold is exactly I (a triangle of base 2 dt),
-    so the response tends to the impulse response as dt → 0."""
+    """An impulse I (N·s) at ``start``, as a one-sample pulse of height I/dt at the nearest sample.
+
+    Parameters
+    ----------
+    impulse : float
+        I, N·s (N·m·s on a rotation).
+    start : float, optional
+        s.
+
+    Notes
+    -----
+    Its area under the piecewise-linear hold is exactly I (a triangle of base 2 dt), so the
+    response tends to the impulse response x = I/(m ωd) e^(−ζωn t) sin ωd t (Rao,
+    *Mechanical Vibrations*, 6th ed., §4.5) as dt → 0.
+
+    Examples
+    --------
+    I = 0.2 N·s on m = 1 kg, k = 400 N/m: x = 0.01 sin 20t, a 10 mm peak.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> s = vl.System.from_matrices(1.0, 400.0, dofs=["x"])
+    >>> r = vl.simulate(s, np.linspace(0.0, 0.1, 1001), forces={"x": vl.Impulse(0.2)})
+    >>> round(float(abs(r["x"]).max()), 6)
+    0.01
+    """
 
     impulse: float
     start: float = 0.0
@@ -143,8 +260,38 @@ class Impulse(Excitation):
 
 @dataclass(frozen=True)
 class Sweep(Excitation):
-    """Swept sine A sin φ(t − start) from ``start_frequency`` to ``end_frequency`` (rad/s)
-    over ``duration`` s, ``law`` "linear" or "log"; zero before ``start``, and after the end."""
+    """A swept sine A sin φ(t − start) from ``start_frequency`` to ``end_frequency``.
+
+    Zero before ``start`` and after the end of the sweep.
+
+    Parameters
+    ----------
+    amplitude : float
+        A, in the unit of the input.
+    start_frequency, end_frequency : float
+        ω0 and ω1, rad/s (> 0).
+    duration : float
+        T, s (> 0).
+    law : str, optional
+        ``"linear"`` (default) or ``"log"``.
+    start : float, optional
+        s.
+
+    Notes
+    -----
+    Linear law φ(s) = ω0 s + (ω1 − ω0) s²/(2T); logarithmic law
+    φ(s) = ω0 T (exp(s ln(ω1/ω0)/T) − 1)/ln(ω1/ω0) (Brandt, *Noise and Vibration Analysis*,
+    §13.5).
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> sweep = vl.Sweep(1.0, start_frequency=10.0, end_frequency=30.0, duration=2.0)
+    >>> float(sweep.phase(2.0))          # 2 s at a mean of 20 rad/s
+    40.0
+    >>> sweep([0.0, 2.5]).tolist()        # sin 0 at the start, 0 after the end
+    [0.0, 0.0]
+    """
 
     amplitude: float
     start_frequency: float
@@ -177,9 +324,41 @@ class Sweep(Excitation):
 
 @dataclass(frozen=True)
 class RandomPSD(Excitation):
-    """Band-limited Gaussian white noise of one-sided PSD ``psd`` (unit²/Hz) between
-    ``low`` and ``high`` Hz (default: 0 to Nyquist), reproducible from ``seed``.  ``rms``
-    may be given instead of ``psd`` (then psd = rms² / bandwidth)."""
+    """Band-limited Gaussian white noise of a given one-sided PSD, reproducible from a seed.
+
+    Parameters
+    ----------
+    psd : float, optional
+        One-sided PSD S, unit²/Hz (N²/Hz, m²/Hz).  Give it or ``rms``.
+    seed : int, optional
+        Seed of numpy's default generator (the same seed gives the same record).
+    low : float, optional
+        Lower band edge, Hz (default 0).
+    high : float, optional
+        Upper band edge, Hz (default: Nyquist, fs/2 of the time axis it is called on).
+    rms : float, optional
+        r.m.s. instead of ``psd``: then S = rms²/(high − low).
+
+    Raises
+    ------
+    SignalError
+        When called on a time axis whose Nyquist frequency is below ``low`` (an empty band).
+
+    Notes
+    -----
+    Gaussian samples of variance σ² = S fs/2 have the one-sided PSD S; the band is cut in
+    the frequency domain (Bendat & Piersol, *Random Data*, 4th ed., §5.2 and §11.2).
+
+    Examples
+    --------
+    S = 0.01 N²/Hz at fs = 1 kHz: σ = √(S fs/2) = √5 ≈ 2.2 N.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> x = vl.RandomPSD(psd=0.01, seed=1)(np.arange(100_001) / 1000.0)
+    >>> round(float(x.std()), 1), round(5 ** 0.5, 1)
+    (2.2, 2.2)
+    """
 
     psd: float | None = None
     seed: int | None = None
@@ -210,7 +389,24 @@ class RandomPSD(Excitation):
 
 @dataclass(frozen=True)
 class Sampled(Excitation):
-    """Samples (time, value) interpolated linearly onto the simulation time; 0 outside."""
+    """Samples (time, value) interpolated linearly onto the simulation time; 0 outside.
+
+    Parameters
+    ----------
+    time : (n,) ndarray
+        Sample times, s, increasing.
+    values : (n,) ndarray
+        Values, in the unit of the input.
+    source : str, optional
+        Where the samples came from (a file name), for reports.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> vl.Sampled(np.array([0.0, 1.0]), np.array([0.0, 10.0]))([0.5, 2.0]).tolist()
+    [5.0, 0.0]
+    """
 
     time: np.ndarray
     values: np.ndarray
@@ -225,7 +421,20 @@ class Sampled(Excitation):
 
 @dataclass(frozen=True)
 class BaseAcceleration:
-    """Marks a base SPEC as an acceleration (``simulate`` gets {"acceleration": shape})."""
+    """Marks a base input shape as an acceleration (:func:`simulate` gets ``{"acceleration": shape}``).
+
+    Parameters
+    ----------
+    shape : Excitation
+        The acceleration history, m/s² (any shape of this module).
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> b = vl.parse_excitation("acceleration:harmonic:amplitude=2m/s**2,frequency=5Hz", "length")
+    >>> type(b).__name__, b.shape.amplitude, round(b.shape.frequency, 4)
+    ('BaseAcceleration', 2.0, 31.4159)
+    """
 
     shape: Excitation
 

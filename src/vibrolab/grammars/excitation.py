@@ -78,11 +78,47 @@ def _convert(text, unit, label):
 
 
 def parse_spec(spec: str, quantity: str = "force", *, where: str = "force"):
-    """Parse a SPEC string (module docstring) into an :class:`Excitation`.
+    """Parse an excitation SPEC string into an excitation shape.
 
-    ``quantity`` is the dimension of the amplitude: "force", "moment", "length" (base
-    displacement) or "acceleration".  A base SPEC may start with ``acceleration:``; the
-    result is then a :class:`BaseAcceleration`.
+    Parameters
+    ----------
+    spec : str
+        One of ``harmonic:amplitude=100N,frequency=5Hz[,phase=90deg][,offset=0N]``,
+        ``step:100N[,start=0.1s]``, ``ramp:amplitude=1kN,duration=0.5s[,start=0]``,
+        ``rect:amplitude=50N,duration=20ms``, ``half-sine:amplitude=50N,duration=20ms``,
+        ``impulse:impulse=2N*s``,
+        ``sweep:amplitude=10N,start_frequency=1Hz,end_frequency=50Hz[,duration=10s][,law=log]``,
+        ``random:psd=4N**2/Hz,seed=1[,low=1Hz][,high=100Hz]`` (or ``rms=10N``),
+        ``file:force.csv[,column=name]``.  A base SPEC may start with ``acceleration:``.
+    quantity : str, optional
+        The dimension of the amplitude: ``"force"``, ``"moment"``, ``"length"`` (base
+        displacement) or ``"acceleration"``.
+    where : str, optional
+        The field named in errors (the CLI passes its flag, batch the file and key).
+
+    Returns
+    -------
+    Excitation or BaseAcceleration
+        :class:`Harmonic`, :class:`Step`, :class:`Ramp`, :class:`RectangularPulse`,
+        :class:`HalfSinePulse`, :class:`Impulse`, :class:`Sweep`, :class:`RandomPSD` or
+        :class:`Sampled`, in SI units (frequencies in rad/s); :class:`BaseAcceleration` for
+        an ``acceleration:`` SPEC.
+
+    Raises
+    ------
+    SignalError
+        An empty SPEC, an unknown shape, a missing or unknown field.
+    UnitError
+        An amplitude or time with the wrong unit.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> h = vl.parse_excitation("harmonic:amplitude=100N,frequency=5Hz")
+    >>> type(h).__name__, h.amplitude, round(h.frequency, 4)      # 5 Hz = 10π rad/s
+    ('Harmonic', 100.0, 31.4159)
+    >>> vl.parse_excitation("step:2kN,start=0.1s")
+    Step(amplitude=2000.0, start=0.1)
     """
     if not isinstance(spec, str) or not spec.strip():
         raise SignalError(f"{where}: empty SPEC")

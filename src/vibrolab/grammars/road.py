@@ -50,8 +50,54 @@ def parse_iso_road(spec: str, *, where: str = "road") -> ISORoadSpec | None:
 
 
 def parse_road(spec: str, *, seed=None, length: float | None = None, where: str = "road"):
-    """A :class:`vibrolab.vehicle.road.Road` from a spec (module docstring); ``where`` names
-    the field in errors (the CLI passes its flag)."""
+    """A road from a spec string.
+
+    Parameters
+    ----------
+    spec : str
+        ``iso8608:C[,convention=upper,width=1.5m,spacing=5cm]``,
+        ``bump:height=0.05m,length=0.5m[,shape=rectangular,start=5m]``,
+        ``pothole:depth=0.05m,length=0.5m``, ``sine:amplitude=0.01m,wavelength=5m``,
+        ``speed-bump[:height=75mm,length=3.7m,profile=flat]``, ``step:height=0.05m[,position=5m]``
+        or the path of a CSV file (distance m, height m).
+    seed : int, optional
+        Seed of a random (ISO 8608) road.
+    length : float, optional
+        Length of a random road, m.
+    where : str, optional
+        The field named in errors (the CLI passes its flag).
+
+    Returns
+    -------
+    Road
+        A :class:`~vibrolab.vehicle.road.BumpRoad`, :class:`SineRoad`,
+        :class:`~vibrolab.vehicle.road.ProfileRoad`, ... (``road.height(x)`` in m).
+
+    Raises
+    ------
+    ParameterError
+        An empty or unknown spec, or a missing field.
+    SignalError
+        A CSV file that does not exist or cannot be read.
+
+    Notes
+    -----
+    An ISO 8608 road of class C has Gd(n) = Gd(n0) (n/n0)⁻², n0 = 0.1 cycles/m, with the
+    class's geometric mean Gd(n0) = 256·10⁻⁶ m³ (ISO 8608; Múčka, *J. Test. Eval.* 46 (2018);
+    REFERENCE §5.1, the means flagged unconfirmed there), so its variance over 0.01–10
+    cycles/m is ∫ Gd dn = 256·10⁻⁶ · 0.1² · (1/0.01 − 1/10) m²; the synthesised profile
+    has exactly that variance over one period (see :func:`iso8608_road`).
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> bump = vl.parse_road("bump:height=0.05m,length=0.5m")
+    >>> float(bump.height(5.25))          # the top of a cosine bump starting at 5 m
+    0.05
+    >>> road = vl.parse_road("iso8608:C", seed=1)
+    >>> round(float(road.heights.std()), 6), round((256e-6 * 0.01 * 99.9) ** 0.5, 6)
+    (0.015992, 0.015992)
+    """
     from ..units import parse_quantity
     from ..vehicle import road as rd
 
