@@ -13,11 +13,44 @@ from .road import Road
 @renamed_arguments(speed="speed_m_s")
 def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", duration: float | None = None,
                     fs: float = 1000.0) -> RideMetrics:
-    """One :class:`RideMetrics` for ``road`` (a Road, e.g. from :func:`road_for_vehicle`).
+    """Ride metrics of a vehicle on a road, with the frequency-domain result for random roads.
 
-    ``method="time"`` simulates the profile, ``"frequency"`` takes the random response to the
-    road's PSD (ISO 8608 roads only), ``"auto"`` simulates and, for an ISO 8608 road, attaches
-    the frequency-domain result as ``frequency_domain`` (over ``duration``, 60 s by default).
+    Parameters
+    ----------
+    system : System
+        A vehicle model.
+    road : Road
+        A road, e.g. from :func:`road_for_vehicle`.
+    speed_m_s : float
+        v, m/s (> 0).
+    method : str, optional
+        ``"time"`` simulates the profile, ``"frequency"`` takes the random response to the
+        road's PSD (ISO 8608 roads only), ``"auto"`` (default) simulates and, for an ISO 8608
+        road, attaches the frequency-domain result as ``frequency_domain``.
+    duration : float, optional
+        s (the frequency path's estimates use 60 s by default).
+    fs : float, optional
+        Simulation rate, Hz.
+
+    Returns
+    -------
+    RideMetrics
+
+    Raises
+    ------
+    ParameterError
+        An unknown method, or ``"frequency"`` for a deterministic road.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> road = vl.road_for_vehicle("iso8608:C", car, 20.0, duration=10.0, seed=1)
+    >>> m = vl.ride_assessment(car, road, 20.0, duration=10.0)
+    >>> m.method, m.frequency_domain.method, round(m.frequency_domain.weighted_rms_acceleration, 3)
+    ('time', 'frequency', 1.16)
+    >>> bool(abs(m.weighted_rms_acceleration / m.frequency_domain.weighted_rms_acceleration - 1) < 0.1)
+    True
     """
     if method not in ("auto", "time", "frequency"):
         raise ParameterError(f"method: must be 'auto', 'time' or 'frequency', got {method!r}")
@@ -39,9 +72,45 @@ def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", dur
 @renamed_arguments(speed="speed_m_s")
 def road_for_vehicle(spec, system, speed_m_s: float, *, duration: float | None = None, seed=None,
                      where: str = "road") -> Road:
-    """A road from a spec (:func:`vibrolab.grammars.parse_road`) made to fit the vehicle: an
-    ISO 8608 road is synthesised long enough for ``duration`` at ``speed`` and with two tracks
-    at the wheels' lateral positions for a full car.  ``where`` names the field in errors."""
+    """A road from a spec, made to fit the vehicle and the run.
+
+    An ISO 8608 road is synthesised long enough for ``duration`` at ``speed_m_s`` and, for a
+    full car, with two tracks at the wheels' lateral positions.
+
+    Parameters
+    ----------
+    spec : str or Road
+        A road spec (see :func:`parse_road`); a Road is returned unchanged.
+    system : System
+        The vehicle model.
+    speed_m_s : float
+        v, m/s (> 0).
+    duration : float, optional
+        s (default 30 s for a random road).
+    seed : int, optional
+        Seed of a random road.
+    where : str, optional
+        The field named in errors.
+
+    Returns
+    -------
+    Road
+
+    Raises
+    ------
+    ParameterError
+        A bad spec or speed.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> road = vl.road_for_vehicle("iso8608:C", car, 20.0, duration=10.0, seed=1)
+    >>> road.name, bool(road.distance[-1] >= 20.0 * 10.0)
+    ('ISO 8608 class C', True)
+    >>> vl.road_for_vehicle("bump:height=0.05m,length=0.5m", car, 20.0).name
+    'bump'
+    """
     from ..grammars.road import parse_road
 
     if isinstance(spec, Road):

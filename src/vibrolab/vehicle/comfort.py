@@ -121,7 +121,47 @@ def weighting_response(weighting: str, frequency_hz):
 
 
 def weighting_magnitude(weighting: str, frequency_hz):
-    """|W(f)| of an ISO 2631-1 weighting (analogue definition; Annex A)."""
+    """Magnitude of an ISO 2631-1 frequency weighting (analogue definition).
+
+    Parameters
+    ----------
+    weighting : str
+        ``"Wk"`` (vertical), ``"Wd"`` (horizontal), ``"Wc"``, ``"We"``, ``"Wj"``, ``"Wf"``
+        (motion sickness) or ``"Wb"`` (rail, ISO 2631-4).
+    frequency_hz : float or array_like
+        f, Hz.
+
+    Returns
+    -------
+    float or ndarray
+        The weighting factor (dimensionless), the shape of ``frequency_hz``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown weighting.
+
+    Notes
+    -----
+    The product of four analogue sections (high-pass, low-pass, acceleration–velocity
+    transition, upward step) with the parameters of ISO 2631-1:1997 Annex A (ISO 8041 for
+    the exact values; REFERENCE §6.1).
+
+    References
+    ----------
+    .. [1] ISO 2631-1:1997, *Mechanical vibration and shock — Evaluation of human exposure to
+       whole-body vibration — Part 1: General requirements*, Annex A.
+
+    Examples
+    --------
+    The anchors of REFERENCE §6.1 (Wk at 1, 5 and 8 Hz; at 100 rad/s):
+
+    >>> import vibrolab as vl
+    >>> vl.weighting_magnitude("Wk", [1.0, 5.0, 8.0]).round(4).tolist()
+    [0.4825, 1.0388, 1.0364]
+    >>> round(float(vl.weighting_magnitude("Wk", 100 / (2 * 3.141592653589793))), 4)
+    0.7718
+    """
     return np.abs(weighting_response(weighting, frequency_hz))
 
 

@@ -113,11 +113,55 @@ FREQUENCY_DOMAIN_KEYS = ("weighted_rms_acceleration_m_s2", "vdv_m_s1_75", "suspe
 class RideMetrics:
     """Ride comfort, suspension travel and road holding of one vehicle/road/speed case.
 
-    ``method`` is ``"time"`` (simulation of a profile) or ``"frequency"`` (random response to a
-    road PSD; VDV and peaks are then Gaussian estimates over ``duration``).  Per-channel detail
-    is in ``comfort``, ``suspension``, ``tyres`` and ``rotations``; headline values are the
-    first comfort dof, the largest travel and the largest tyre-load ratio.  ``series`` holds
-    the time histories (time path) or PSDs (frequency path) for plotting.
+    Returned by :func:`ride`, :func:`ride_time_response`, :func:`ride_random` and
+    :func:`ride_assessment`.  Headline values are the first comfort dof, the largest travel
+    and the largest tyre-load ratio; per-channel detail is in ``comfort``, ``suspension``,
+    ``tyres`` and ``rotations``.
+
+    Parameters
+    ----------
+    method : str
+        ``"time"`` (simulation of a profile) or ``"frequency"`` (random response to a road
+        PSD; VDV and peaks are then Gaussian estimates over ``duration``).
+    speed : float
+        m/s.
+    duration : float
+        s.
+    road : dict
+        The road's description.
+    comfort_dof : str
+        The dof whose acceleration is weighted.
+    weighted_rms_acceleration : float
+        a_w, m/s² (ISO 2631-1 Wk).
+    vdv : float
+        Vibration dose value, m/s^1.75.
+    crest_factor, mtvv : float or None
+        Peak/r.m.s. and maximum transient vibration value (m/s², 1 s running r.m.s.); None on
+        the frequency path.
+    suspension_travel_rms, suspension_travel_peak : float
+        m.
+    dynamic_tyre_load_ratio_rms : float
+        r.m.s. dynamic over static tyre load.
+    wheel_lift_off : bool
+        Whether the dynamic load exceeds the static one (frequency path: the ratio reaches 1/3).
+    lift_off_fraction : float
+        Fraction of the time with lift-off.
+    comfort, suspension, tyres, rotations : dict, optional
+        Per-channel metrics.
+    model : str, optional
+        The vehicle's name.
+    series : dict, optional
+        Time histories (time path) or PSDs (frequency path) for plotting.
+    frequency_domain : RideMetrics, optional
+        The frequency-path result attached by :func:`ride_assessment`.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> m = vl.ride_random(car, 20.0, road_class="C")
+    >>> m.method, m.comfort_dof, round(m.weighted_rms_acceleration, 3), round(m.suspension_travel_rms * 1e3, 2)
+    ('frequency', 'body', 1.16, 12.1)
     """
 
     method: str
@@ -244,13 +288,51 @@ def default_duration(road: Road, system, speed_m_s: float) -> float:
 @renamed_arguments(speed="speed_m_s")
 def ride_time_response(system, road: Road, speed_m_s: float, *, duration: float | None = None,
                        fs: float = 1000.0, gravity: float = GRAVITY, keep_series: bool = True) -> RideMetrics:
-    """Simulate the vehicle over ``road`` at ``speed`` and compute the ride metrics.
+    """Simulate a vehicle over a road at constant speed and compute the ride metrics.
 
-    ``fs`` (Hz) is the simulation and evaluation rate (≥ 500 Hz keeps the digital Wk filter
-    within 1–2 % of the standard's analogue magnitude up to 80 Hz).  At t = 0 the reference
-    point is at road distance 0.  A road that does not start at zero height (a random road) is
-    driven onto during a :data:`LEAD_IN` run-up that is not part of the metrics, so the record
-    has no start-up step.
+    Parameters
+    ----------
+    system : System
+        A vehicle model.
+    road : Road
+        A road (:func:`bump`, :class:`SineRoad`, :func:`iso8608_road`, :func:`read_road_csv`, ...).
+    speed_m_s : float
+        v, m/s (> 0).
+    duration : float, optional
+        s (default: long enough for the road's features and the decay after them).
+    fs : float, optional
+        Simulation and evaluation rate, Hz (>= 500 Hz keeps the digital Wk filter within
+        1–2 % of the standard's analogue magnitude up to 80 Hz).
+    gravity : float, optional
+        m/s², for the static tyre loads.
+    keep_series : bool, optional
+        Keep the time histories for plotting.
+
+    Returns
+    -------
+    RideMetrics
+
+    Raises
+    ------
+    ParameterError
+        A non-positive speed, duration or rate, or too many samples.
+
+    Notes
+    -----
+    At t = 0 the reference point is at road distance 0.  A road that does not start at zero
+    height (a random road) is driven onto during a lead-in run-up that is not part of the
+    metrics.  Weighting Wk and VDV/MTVV as ISO 2631-1:1997 (REFERENCE §6.1–6.2).
+
+    Examples
+    --------
+    A 10 mm, 10 m sine road at 10 m/s (1 Hz); the steady state gives
+    a_w = Wk(1 Hz)·ω²·T_body·A/√2 = 0.299 m/s² (T_body from the 2-dof closed form):
+
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> m = vl.ride_time_response(car, vl.SineRoad(0.01, 10.0), 10.0, duration=20.0)
+    >>> m.method, f"{m.weighted_rms_acceleration:.2f}", f"{m.suspension_travel_rms * 1e3:.1f}"
+    ('time', '0.30', '9.0')
     """
     v = _speed(speed_m_s)
     if duration is None:
@@ -475,12 +557,54 @@ def ride_random(system, speed_m_s: float, *, road_class="C", convention="geometr
                 frequency_hz=None, gravity: float = GRAVITY, keep_series: bool = True) -> RideMetrics:
     """Ride metrics from the random response to an ISO 8608 road PSD (frequency domain).
 
-    r.m.s. values are the exact integrals √∫|W|²|H|²G df over the road band
-    [v·n_min, v·n_max]; VDV ≈ (3σ⁴T)^¼ (fourth moment of a Gaussian), peak travel by
-    Davenport's expected maximum and the lift-off fraction P(F_dyn < −F_static) =
-    ½·erfc(1/(√2·ratio)) are Gaussian estimates over ``duration``.  ``wheel_lift_off`` is
-    flagged when the dynamic-load ratio reaches 1/3, i.e. when the dynamic load exceeds the
-    static one more than 0.13 % of the time (the "3σ" road-holding limit).
+    Parameters
+    ----------
+    system : System
+        A vehicle model (library ``quarter-car-2dof``, ``half-car``, ``full-car``, or a file
+        with ``kind = "vehicle"`` metadata).
+    speed_m_s : float
+        v, m/s (> 0).
+    road_class : str, optional
+        ISO 8608 class ``"A"`` … ``"H"``.
+    convention, reference_psd, waviness, n_min, n_max : optional
+        The road PSD, as in :func:`iso8608_road`.
+    track_width : float, optional
+        m: partially coherent left and right tracks (full car).
+    duration : float, optional
+        s, for the Gaussian VDV, peak and lift-off estimates (default 60).
+    frequency_hz : array_like, optional
+        The integration grid, Hz (default: fine near every mode).
+    gravity : float, optional
+        m/s², for the static tyre loads.
+    keep_series : bool, optional
+        Keep the PSDs for plotting.
+
+    Returns
+    -------
+    RideMetrics
+
+    Raises
+    ------
+    ParameterError
+        A non-positive speed, an unknown class.
+
+    Notes
+    -----
+    At speed v the road PSD in time is G(f) = Gd(f/v)/v.  r.m.s. values are the exact
+    integrals √∫ W(f)² H(f)² G(f) df over [v·n_min, v·n_max] (Newland, *An Introduction to
+    Random Vibrations*, 3rd ed., ch. 7; W the ISO 2631-1 weighting); VDV ≈ (3σ⁴T)^¼
+    (fourth moment of a Gaussian); the peak travel is Davenport's expected maximum; the
+    lift-off fraction is ½·erfc(1/(√2·ratio)), flagged at ratio 1/3 (the "3σ" limit).
+
+    Examples
+    --------
+    Checked against √∫ Wk² ω⁴ T_body² G df evaluated independently with numpy:
+
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> m = vl.ride_random(car, 20.0, road_class="C")
+    >>> round(m.weighted_rms_acceleration, 3), round(m.suspension_travel_rms, 5)
+    (1.16, 0.0121)
     """
     from ..analysis.random import base_receptance, output_frf, random_response
 
@@ -549,10 +673,42 @@ def ride_random(system, speed_m_s: float, *, road_class="C", convention="geometr
 
 @renamed_arguments(speed="speed_m_s")
 def ride(system, road: Road, speed_m_s: float, *, duration=None, fs: float = 1000.0, seed=None, method: str = "auto"):
-    """One entry point: a :class:`Road` (or an ISO 8608 class letter) at ``speed``.
+    """Ride metrics of a vehicle on a road at a speed: the one entry point.
 
-    ``method="time"`` simulates the profile; ``"frequency"`` uses the road's PSD (ISO 8608 roads
-    only); ``"auto"`` = time.  A class letter is synthesised with ``seed`` for the time path.
+    Parameters
+    ----------
+    system : System
+        A vehicle model.
+    road : Road or str
+        A :class:`~vibrolab.vehicle.road.Road`, or an ISO 8608 class letter.
+    speed_m_s : float
+        v, m/s (> 0).
+    duration : float, optional
+        s.
+    fs : float, optional
+        Simulation rate, Hz (time path).
+    seed : int, optional
+        Seed for a class letter synthesised for the time path.
+    method : str, optional
+        ``"time"`` simulates the profile; ``"frequency"`` uses the road's PSD (ISO 8608
+        roads only); ``"auto"`` (default) = time.
+
+    Returns
+    -------
+    RideMetrics
+
+    Raises
+    ------
+    ParameterError
+        An unknown method, or ``"frequency"`` for a road without a PSD.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> car = vl.load_model("quarter-car-2dof")
+    >>> m = vl.ride(car, "C", 20.0, method="frequency")
+    >>> m.method, round(m.weighted_rms_acceleration, 3)
+    ('frequency', 1.16)
     """
     v = _speed(speed_m_s)
     if isinstance(road, str):

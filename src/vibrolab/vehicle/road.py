@@ -160,7 +160,32 @@ class Road:
 
 @dataclass(frozen=True)
 class SineRoad(Road):
-    """h(x) = amplitude·sin(2π x / wavelength + phase); at speed v the frequency is v/wavelength."""
+    """A sinusoidal road h(x) = amplitude·sin(2π x / wavelength + phase).
+
+    At speed v the excitation frequency is v/wavelength (Hz).
+
+    Parameters
+    ----------
+    amplitude : float
+        m (>= 0).
+    wavelength : float
+        m (> 0).
+    phase : float, optional
+        rad.
+    name : str, optional
+        Display name.
+
+    Raises
+    ------
+    ParameterError
+        A negative amplitude or a non-positive wavelength.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> float(vl.SineRoad(0.01, 5.0).height(1.25))       # a quarter wavelength: the crest
+    0.01
+    """
 
     amplitude: float
     wavelength: float
@@ -220,13 +245,70 @@ class BumpRoad(Road):
 
 
 def bump(height: float, length: float, *, shape: str = "cosine", start: float = 5.0) -> BumpRoad:
-    """A single bump of ``height`` (m, > 0) and ``length`` (m); see :class:`BumpRoad`."""
+    """A single bump on a flat road.
+
+    Parameters
+    ----------
+    height : float
+        H, m (> 0).
+    length : float
+        L, m (> 0).
+    shape : str, optional
+        ``"cosine"`` (h = H (1 − cos(2π s/L))/2, the "1 − cos" bump of ride studies,
+        Gillespie, *Fundamentals of Vehicle Dynamics*, ch. 5) or ``"rectangular"`` (a plank).
+    start : float, optional
+        Distance of its start, m.
+
+    Returns
+    -------
+    BumpRoad
+
+    Raises
+    ------
+    ParameterError
+        A non-positive height or length, an unknown shape.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> b = vl.bump(0.05, 0.5)
+    >>> b.height([4.0, 5.25, 6.0]).tolist()              # flat, the top, flat again
+    [0.0, 0.05, 0.0]
+    """
     _positive(height, "bump height", "m")
     return BumpRoad(float(height), float(length), float(start), shape, name="bump")
 
 
 def pothole(depth: float, length: float, *, shape: str = "cosine", start: float = 5.0) -> BumpRoad:
-    """A pothole of ``depth`` (m, given positive) and ``length`` (m); a negative bump."""
+    """A pothole: a negative bump.
+
+    Parameters
+    ----------
+    depth : float
+        m, given positive.
+    length : float
+        m (> 0).
+    shape : str, optional
+        ``"cosine"`` or ``"rectangular"`` (a sharp-edged pothole; tyre envelopment is not
+        modelled).
+    start : float, optional
+        Distance of its start, m.
+
+    Returns
+    -------
+    BumpRoad
+
+    Raises
+    ------
+    ParameterError
+        A non-positive depth or length, an unknown shape.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> float(vl.pothole(0.05, 0.5).height(5.25))
+    -0.05
+    """
     _positive(depth, "pothole depth", "m")
     return BumpRoad(-float(depth), float(length), float(start), shape, name="pothole")
 
@@ -274,7 +356,43 @@ class SpeedBumpRoad(Road):
 
 def speed_bump(height: float = 0.075, length: float = 3.7, *, profile: str = "round",
                start: float = 5.0, ramp_length: float = 1.0) -> SpeedBumpRoad:
-    """A speed hump (see :class:`SpeedBumpRoad`)."""
+    """A road hump (speed bump).
+
+    Parameters
+    ----------
+    height : float, optional
+        H, m (default 75 mm).
+    length : float, optional
+        L, m (default 3.7 m).
+    profile : str, optional
+        ``"round"``: the circular-arc ("Watts") hump approximated by the parabola
+        h = H (1 − (2s/L − 1)²); ``"flat"``: a flat-topped table with linear ramps.
+    start : float, optional
+        Distance of its start, m.
+    ramp_length : float, optional
+        Ramp length of a flat hump, m (<= L/2).
+
+    Returns
+    -------
+    SpeedBumpRoad
+
+    Raises
+    ------
+    ParameterError
+        A non-positive height or length, an unknown profile, a ramp longer than L/2.
+
+    Notes
+    -----
+    Typical UK round-top humps are 3.7 m long and 50–100 mm high (UK DfT Traffic Advisory
+    Leaflet 7/96); the default is a typical value, not a design rule.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> hump = vl.speed_bump()
+    >>> float(hump.height(5.0 + 3.7 / 2)), float(hump.height(5.0 + 3.7 / 4))   # H, then ¾ H
+    (0.075, 0.05625)
+    """
     return SpeedBumpRoad(float(height), float(length), float(start), profile, float(ramp_length))
 
 
@@ -381,20 +499,58 @@ def iso8608_road(road_class="C", *, length: float = 1000.0, spacing: float = 0.0
                  track_width: float | None = None, track_y=None) -> ProfileRoad:
     """A random road profile of an ISO 8608 class, reproducible from ``seed``.
 
-    Synthesis by harmonic superposition (Da Silva 2004; ISO 8608 Annex; REFERENCE §5.2):
-    h(x) = Σ_i √(2·Gd(n_i)·Δn)·cos(2π n_i x + φ_i), with n_i = i/length (Δn = 1/length) on
-    [n_min, n_max] and independent phases φ_i ~ U(0, 2π); Gd(n_i)·Δn is taken as the exact
-    PSD area of the line's bin, so that the variance is ∫ Gd dn over the band.  The sum is evaluated exactly on the
-    grid x_j = j·spacing by one inverse real FFT, so the profile is periodic with period
-    ``length``; over one period the mean square equals Σ Gd(n_i)Δn exactly (the deterministic
-    amplitudes make the variance independent of the seed).  Lines below 1/length do not exist:
-    ``length`` ≥ 1/n_min (100 m for the ISO band) is needed to reach n_min.
+    Parameters
+    ----------
+    road_class : str, optional
+        ``"A"`` … ``"H"`` (default ``"C"``, an average road).
+    length : float, optional
+        Profile length, m (>= 1/n_min to reach n_min; the profile is periodic over it).
+    spacing : float, optional
+        Sample spacing, m.
+    seed : int, optional
+        Seed of the random phases.
+    convention : str, optional
+        Gd(n0) of the class: ``"geometric_mean"`` (default), ``"lower"`` or ``"upper"`` bound.
+    waviness : float, optional
+        w of Gd(n) = Gd(n0)(n/n0)^(−w) (2 for the class definitions).
+    reference_psd : float, optional
+        Gd(n0), m³, instead of the class value.
+    n_min, n_max : float, optional
+        Band of spatial frequencies, cycles/m (default 0.01–10).
+    track_width : float, optional
+        B, m: a second, partially coherent track at lateral distance B.
+    track_y : sequence of float, optional
+        Explicit lateral positions of the two tracks, m.
 
-    Two tracks (``track_width`` B, m, or explicit ``track_y`` lateral positions of the two tracks):
-    the left track uses the phases above; the right one has Fourier coefficients
-    ρ(n)·Z_L + √(1 − ρ²)·Z_R with an independent random-phase Z_R and the isotropic-surface
-    ρ(n) = κB·K₁(κB) of :func:`track_coherence`, so that both tracks have the class PSD (in
-    expectation, for the right one) and their cross-spectrum is ρ(n)·Gd(n).
+    Returns
+    -------
+    ProfileRoad
+        ``distance`` (m), ``heights`` (n_tracks, n) in m, and ``psd_info``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown class or convention, a spacing too coarse for ``n_max``, or a length and
+        spacing that need too many samples.
+
+    Notes
+    -----
+    Harmonic superposition (Da Silva, *Comput. Struct.* 82 (2004); ISO 8608; REFERENCE §5.2):
+    h(x) = Σ_i √(2·Gd(n_i)·Δn)·cos(2π n_i x + φ_i), n_i = i/length on [n_min, n_max],
+    φ_i ~ U(0, 2π), with Gd(n_i)·Δn the exact PSD area of the line's bin.  It is evaluated
+    by one inverse real FFT; over one period the mean square equals ∫ Gd dn over the band
+    exactly (independent of the seed).  Two tracks: the right one has Fourier coefficients
+    ρ(n)·Z_L + √(1 − ρ²)·Z_R with ρ(n) = κB·K₁(κB), the isotropic-surface coherence, so
+    that their cross-spectrum is ρ(n)·Gd(n).
+
+    Examples
+    --------
+    Class C: σ² = ∫ Gd dn = 256·10⁻⁶ · 0.1² · (1/0.01 − 1/10) m² over the ISO band.
+
+    >>> import vibrolab as vl
+    >>> road = vl.iso8608_road("C", length=100.0, seed=3)
+    >>> road.heights.shape, round(float(road.heights.std()), 6), round((256e-6 * 0.01 * 99.9) ** 0.5, 6)
+    ((1, 4000), 0.015992, 0.015992)
     """
     _positive(length, "road length", "m")
     _positive(spacing, "road spacing", "m")
@@ -529,10 +685,38 @@ def identify_iso8608_class(profile, *, spacing: float | None = None, band=(0.05,
 
 # ---------------------------------------------------------------------- CSV
 def read_road_csv(path, *, name: str | None = None) -> ProfileRoad:
-    """A measured profile from a CSV with two columns: distance (m), height (m).
+    r"""A measured road profile from a CSV file with two columns: distance (m), height (m).
 
-    A header line is allowed (skipped when not numeric); ``#`` starts a comment.  The samples
-    are resampled onto a uniform grid at the median spacing.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; a header line is allowed (skipped when not numeric), ``#`` starts a comment.
+    name : str, optional
+        Display name (default ``"road"``).
+
+    Returns
+    -------
+    ProfileRoad
+        Resampled onto a uniform grid at the median spacing; heights between samples are
+        interpolated linearly.
+
+    Raises
+    ------
+    SignalError
+        Fewer than 2 rows, non-numeric or non-finite values, or distances that do not
+        increase.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import vibrolab as vl
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "road.csv")
+    ...     with open(path, "w") as f:
+    ...         _ = f.write("distance_m,height_m\n0,0\n1,0.01\n2,0\n")
+    ...     road = vl.read_road_csv(path)
+    >>> road.height([0.5, 1.0, 1.5]).tolist()
+    [0.005, 0.01, 0.005]
     """
     from ..validation import require_text_file
 

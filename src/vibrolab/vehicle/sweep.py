@@ -229,14 +229,64 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
                travel_limit: float | None = None, tyre_load_limit: float | None = None,
                n_min: float = N_MIN, n_max: float = N_MAX, points: int = 1500,
                method: str = "batched") -> SweepResult:
-    """Ride metrics on the grid of ``vary`` = {parameter: values} (any number of parameters;
-    ``"speed"`` in m/s and ``"road_class"`` letters allowed).
+    """Ride metrics on a grid of parameter values, and the best point under constraints.
 
-    ``model``: a library name or file path (overrides rebuild it), a System, or a callable
-    ``overrides -> System``.  ``objective``: the metric to minimise (one of :data:`METRICS`),
-    subject to ``travel_limit`` (r.m.s. travel, m — e.g. a third of the available bump travel
-    for a 3σ design) and ``tyre_load_limit`` (dynamic/static r.m.s., e.g. 1/3 to keep lift-off
-    rare).  ``best`` is None when no point meets the constraints.
+    Parameters
+    ----------
+    model : str, System or callable
+        A library name or model file path (overrides rebuild it), a System, or a callable
+        ``overrides -> System``.
+    vary : dict
+        ``{parameter: values}``, any number of parameters (the grid is their product);
+        ``"speed"`` in m/s and ``"road_class"`` letters are allowed.
+    speed_m_s : float, optional
+        v, m/s, when ``"speed"`` is not varied.
+    road_class, convention : str, optional
+        The ISO 8608 road (see :func:`iso8608_road`).
+    overrides : dict, optional
+        Fixed parameter changes applied to every point.
+    objective : str, optional
+        The metric to minimise: ``"weighted_rms_acceleration"`` (default),
+        ``"suspension_travel_rms"`` or ``"dynamic_tyre_load_ratio_rms"``.
+    travel_limit : float, optional
+        Largest r.m.s. suspension travel, m (e.g. a third of the available bump travel for a
+        3σ design).
+    tyre_load_limit : float, optional
+        Largest dynamic/static tyre-load r.m.s. (e.g. 1/3 to keep lift-off rare).
+    n_min, n_max : float, optional
+        Road band, cycles/m.
+    points : int, optional
+        Frequency points of the integration grid.
+    method : str, optional
+        ``"batched"`` (every grid point in one vectorised solve) or ``"reference"``.
+
+    Returns
+    -------
+    SweepResult
+        ``metrics`` (each shaped like the grid), ``best`` (None when no point meets the
+        constraints), ``summary()``, ``to_dataframe()``, ``plot()``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown parameter, objective or method, an empty grid.
+
+    Notes
+    -----
+    Each point is the frequency-domain calculation of :func:`ride_random`.
+
+    Examples
+    --------
+    The 1000 N·s/m point is the library quarter car (a_w = 1.160 m/s² at 20 m/s on class C,
+    as :func:`ride_random`); all three agree with √∫ Wk² ω⁴ T_body² G df evaluated
+    independently with numpy:
+
+    >>> import vibrolab as vl
+    >>> sweep = vl.ride_sweep("quarter-car-2dof", {"suspension.damping": [500.0, 1000.0, 2000.0]}, speed_m_s=20.0)
+    >>> sweep.shape, sweep.metrics["weighted_rms_acceleration"].round(3).tolist()
+    ((3,), [0.994, 1.16, 1.526])
+    >>> sweep.best["parameters"]
+    {'suspension.damping': 500.0}
     """
     if objective not in METRICS:
         raise ParameterError(f"objective: must be one of {METRICS}, got {objective!r}")
