@@ -61,22 +61,50 @@ def _parse_fs(fs, where: str):
 
 
 def read_signal(path, *, channel=None, fs=None, variable=None, units=None, time_column=None) -> Signal:
-    """Read a recording into a :class:`Signal`.
+    r"""Read a recording into a :class:`Signal`.
 
     Parameters
     ----------
-    path : file to read; the format follows the extension (``.csv .tsv .txt .dat .wav .mat
-        .npy .npz .uff .unv``); IMS snapshots are recognised by their time-stamp name.
-    channel : keep only this channel (name, index, CWRU suffix ``"DE"``; see
-        :meth:`Signal.index`) or a list of them.  Default: all channels.
-    fs : sampling rate in Hz (number) or with a unit (``"12 kHz"``).  Needed where the file
-        stores neither a rate nor a time column; overrides a stored/tabulated rate.
-    variable : MATLAB variable / ``.npz`` key to read when the file holds several.
-    units : unit label(s) to declare (one for all channels or one per channel); replaces the
+    path : str or os.PathLike
+        The file; the format follows the extension (``.csv``, ``.tsv``, ``.txt``, ``.dat``,
+        ``.wav``, ``.mat``, ``.npy``, ``.npz``, ``.uff``, ``.unv``); IMS snapshots are
+        recognised by their time-stamp name.
+    channel : str, int or list, optional
+        Keep only this channel (name, index, CWRU suffix ``"DE"``; see :meth:`Signal.index`)
+        or a list of them.  Default: all channels.
+    fs : float or str, optional
+        Sampling rate in Hz (number) or with a unit (``"12 kHz"``).  Needed where the file
+        stores neither a rate nor a time column; overrides a stored or tabulated rate.
+    variable : str, optional
+        MATLAB variable or ``.npz`` key to read when the file holds several.
+    units : str or sequence of str, optional
+        Unit label(s) to declare (one for all channels or one per channel); replaces the
         file's own labels.  Units are carried, never converted.
-    time_column : column (index or header name) holding time in s; ``None`` → auto-detect a
-        column headed ``time``/``t`` (or the first row of a (3, N) pyFRF record);
-        ``False`` → no time column.
+    time_column : int, str or False, optional
+        Column (index or header name) holding time in s; None auto-detects a column headed
+        ``time`` or ``t`` (or the first row of a (3, N) pyFRF record); False means none.
+
+    Returns
+    -------
+    Signal
+
+    Raises
+    ------
+    SignalError
+        A missing, empty or unreadable file, an unknown channel, or a missing, inconsistent
+        or badly written sampling rate (an ``fs`` whose unit is not a frequency).
+
+    Examples
+    --------
+    >>> import math, os, tempfile
+    >>> import vibrolab as vl
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "rec.csv")
+    ...     with open(path, "w") as f:
+    ...         _ = f.write("time,acc\n" + "".join(f"{k / 100},{math.sin(k)}\n" for k in range(8)))
+    ...     sig = vl.read_signal(path, units="m/s^2")
+    >>> sig.fs, sig.channels, sig.units, sig.data.shape     # fs from the time column
+    (100.0, ('acc',), ('m/s^2',), (1, 8))
     """
     p = Path(path)
     where = str(p)

@@ -108,7 +108,45 @@ class Features:
 
 
 def features(x, fs=None, *, channels=None, units=None) -> Features:
-    """All features of every channel of ``x`` (Signal, or array + fs)."""
+    """Time-domain condition indicators of every channel: mean, r.m.s., peak, crest factor, ...
+
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    channels, units : optional
+        Names and units for an array.
+
+    Returns
+    -------
+    Features
+        ``mean``, ``rms``, ``peak``, ``peak_to_peak``, ``crest_factor``, ``kurtosis``,
+        ``skewness``, each (n_channels,), in the signal's unit (dimensionless ratios).
+
+    Raises
+    ------
+    SignalError
+        An empty, constant or non-finite record.
+
+    Notes
+    -----
+    Definitions as Randall, *Vibration-based Condition Monitoring*, Wiley 2011 (r.m.s., crest
+    factor, kurtosis of the mean-removed record) and ISO 13373-2:2016.
+
+    Examples
+    --------
+    A sine of amplitude 2: r.m.s. 2/√2, crest factor √2, kurtosis 3/2.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> f = vl.features(2.0 * np.sin(2 * np.pi * 50.0 * t), fs)
+    >>> round(float(f.rms[0]), 4), round(float(f.crest_factor[0]), 4), round(float(f.kurtosis[0]), 4)
+    (1.4142, 1.4142, 1.5)
+    """
     data, fs, chans, un = as_channels(x, fs if fs is not None else (None if hasattr(x, "fs") else 1.0),
                                       what="features", channels=channels, units=units)
     with np.errstate(over="ignore"):  # huge samples are reported below, by name

@@ -73,6 +73,49 @@ def highpass(x, fs=None, cutoff_hz=None, *, order: int = 4):
 
 
 def bandpass(x, fs=None, low_hz=None, high_hz=None, *, order: int = 4):
+    """Zero-phase Butterworth band-pass filter.
+
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    low_hz, high_hz : float
+        Band edges, Hz (0 < low_hz < high_hz < fs/2).
+    order : int, optional
+        Order of the one-way design, 1–12 (default 4).
+
+    Returns
+    -------
+    Signal or ndarray
+        The filtered record, the same type and shape as ``x``.
+
+    Raises
+    ------
+    SignalError
+        Missing or out-of-range edges, a bad order, a record of fewer than 4 samples.
+
+    Notes
+    -----
+    Second-order sections (:func:`scipy.signal.butter`) applied forwards and backwards
+    (:func:`scipy.signal.sosfiltfilt`): no phase shift, magnitude squared, so the −3 dB edges
+    of the one-way design become −6 dB (Oppenheim & Schafer, *Discrete-Time Signal
+    Processing*, 3rd ed., §5).
+
+    Examples
+    --------
+    5 Hz + 50 Hz through a 30–70 Hz band: the 50 Hz sine (r.m.s. 1/√2) is what is left.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> x = np.sin(2 * np.pi * 5.0 * t) + np.sin(2 * np.pi * 50.0 * t)
+    >>> y = vl.bandpass(x, fs, 30.0, 70.0)
+    >>> round(float(y.std()), 3), round(2 ** -0.5, 3)
+    (0.707, 0.707)
+    """
     return filter_signal(x, fs, kind="bandpass", low_hz=low_hz, high_hz=high_hz, order=order)
 
 

@@ -108,11 +108,54 @@ def _apply(x, fs, order, highpass_hz, lowpass_hz, detrend, pad):
 
 def integrate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, lowpass_hz: float | None = None,
               detrend="constant", pad: bool = False):
-    """Integrate ``order`` times (1: acc → vel, 2: acc → disp) in the frequency domain.
+    """Integrate a record ``order`` times in the frequency domain (acceleration → velocity → displacement).
 
-    ``highpass_hz``: lines below it are removed (default: two lines, 2·fs/n — choose it
-    yourself, e.g. below the lowest frequency of interest).  Returns a Signal for a Signal
-    input (units shifted "m/s^2" → "m/s" → "m"), an array for an array.
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    order : int, optional
+        1, 2 or 3.
+    highpass_hz : float, optional
+        Lines below it are removed (default: two lines, 2·fs/n — choose it yourself, e.g.
+        below the lowest frequency of interest).
+    lowpass_hz : float, optional
+        Lines above it are removed.
+    detrend : str or bool, optional
+        ``"constant"``, ``"linear"`` or False.
+    pad : bool, optional
+        Zero-pad to twice the length (moves the DFT's wrap-around away from the ends).
+
+    Returns
+    -------
+    Signal or ndarray
+        A Signal for a Signal (units shifted ``"m/s^2"`` → ``"m/s"`` → ``"m"``), an array for
+        an array.
+
+    Raises
+    ------
+    SignalError
+        Fewer than 4 samples, a bad order, cut-off or detrend.
+
+    Notes
+    -----
+    Each DFT line is divided (integration) or multiplied (differentiation) by (j2πf)^order
+    (Brandt & Brincker, "Integrating time signals in frequency domain", *Measurement* 58,
+    2014).  Exact for components periodic in the record and above the cut-off.
+
+    Examples
+    --------
+    1 m/s² at 5 Hz integrates to a velocity of amplitude 1/(2π·5) m/s.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> v = vl.integrate(np.sin(2 * np.pi * 5.0 * t), fs)
+    >>> round(float(abs(v).max()), 6), round(1 / (2 * np.pi * 5.0), 6)
+    (0.031831, 0.031831)
     """
     if order not in (1, 2, 3):
         raise SignalError(f"integrate: order must be 1, 2 or 3, got {order}")
@@ -122,7 +165,55 @@ def integrate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, l
 
 def differentiate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, lowpass_hz: float | None = None,
                   detrend=False, pad: bool = False):
-    """Differentiate ``order`` times (multiply each line by (j2πf)^order)."""
+    """Differentiate a record ``order`` times in the frequency domain (multiply each line by (j2πf)^order).
+
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    order : int, optional
+        1, 2 or 3.
+    highpass_hz : float, optional
+        Lines below it are removed (default: two lines, 2·fs/n — choose it yourself, e.g.
+        below the lowest frequency of interest).
+    lowpass_hz : float, optional
+        Lines above it are removed.
+    detrend : str or bool, optional
+        ``"constant"``, ``"linear"`` or False.
+    pad : bool, optional
+        Zero-pad to twice the length (moves the DFT's wrap-around away from the ends).
+
+    Returns
+    -------
+    Signal or ndarray
+        A Signal for a Signal (units shifted ``"m"`` → ``"m/s"`` → ``"m/s^2"``), an array for
+        an array.
+
+    Raises
+    ------
+    SignalError
+        Fewer than 4 samples, a bad order or cut-off.
+
+    Notes
+    -----
+    Each DFT line is divided (integration) or multiplied (differentiation) by (j2πf)^order
+    (Brandt & Brincker, "Integrating time signals in frequency domain", *Measurement* 58,
+    2014).  Exact for components periodic in the record and above the cut-off.
+
+    Examples
+    --------
+    1 mm at 5 Hz differentiates to a velocity of amplitude 2π·5·10⁻³ m/s.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> v = vl.differentiate(1e-3 * np.sin(2 * np.pi * 5.0 * t), fs)
+    >>> round(float(abs(v).max()), 6), round(2 * np.pi * 5e-3, 6)
+    (0.031416, 0.031416)
+    """
     if order not in (1, 2, 3):
         raise SignalError(f"differentiate: order must be 1, 2 or 3, got {order}")
     x, y, fs, chans, units = _apply(x, fs, -order, highpass_hz, lowpass_hz, detrend, pad)

@@ -117,10 +117,53 @@ def _check_overlap_work(n: int, nseg: int, overlap: float, where: str) -> int:
 
 def psd(x, fs=None, *, window="hann", n_per_segment=None, overlap=0.5, scaling="density", detrend="constant",
         channels=None, units=None) -> PSD:
-    """Welch PSD of ``x`` (Signal or array + fs in Hz).
+    """Power spectral density of a record by Welch's method (one-sided, unit²/Hz).
 
-    Default segment: a power of two near 1/8 of the record (≥ 256 samples), 50 % overlap,
-    Hann window — 15 averages give ≈ ±1 dB scatter on broadband noise.
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    window : str, optional
+        Segment window (default Hann).
+    n_per_segment : int, optional
+        Default: a power of two near 1/8 of the record (>= 256 samples), about 15 averages
+        at 50 % overlap (≈ ±1 dB scatter on broadband noise).
+    overlap : float, optional
+        Fraction in [0, 1).
+    scaling : str, optional
+        ``"density"`` (unit²/Hz) or ``"spectrum"`` (unit², the mean square of a sine at its line).
+    detrend : str or bool, optional
+        ``"constant"``, ``"linear"`` or False.
+    channels, units : optional
+        Names and units for an array.
+
+    Returns
+    -------
+    PSD
+        ``frequency_hz``, ``psd`` (n_channels, n_f), ``rms(fmin, fmax)``, ``mean_square(fmin, fmax)``.
+
+    Raises
+    ------
+    SignalError
+        A too-short record, a bad scaling, segment or overlap.
+
+    Notes
+    -----
+    G_k = 2 |X_k|²/(fs Σw²) (Welch, IEEE Trans. Audio Electroacoust. 15(2), 1967; Heinzel et
+    al. 2002, eq. 24); Σ G_k Δf is the mean square of the record (Parseval).
+
+    Examples
+    --------
+    Unit-variance white noise at 1 kHz: G = 2σ²/fs = 0.002 /Hz.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> noise = np.random.default_rng(0).standard_normal(2 ** 16)
+    >>> p = vl.psd(noise, 1000.0)
+    >>> round(float(p.psd.mean()), 4), round(float(p.mean_square()[0]), 2)
+    (0.002, 1.0)
     """
     from scipy.signal import welch
 
@@ -174,7 +217,51 @@ class Spectrogram:
 
 
 def spectrogram(x, fs=None, *, channel=None, window="hann", n_per_segment=None, overlap=0.75) -> Spectrogram:
-    """PSD (density) of successive overlapping segments — :func:`scipy.signal.spectrogram`."""
+    """PSD (density) of successive overlapping segments of one channel.
+
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    channel : str or int, optional
+        The channel of a multi-channel Signal (default the first).
+    window : str, optional
+        Segment window (default Hann).
+    n_per_segment : int, optional
+        Segment length (default: about 1/64 of the record, >= 64 samples).
+    overlap : float, optional
+        Fraction in [0, 1) (default 0.75).
+
+    Returns
+    -------
+    Spectrogram
+        ``time_s`` (n_t,), ``frequency_hz`` (n_f,), ``psd`` (n_f, n_t), unit²/Hz.
+
+    Raises
+    ------
+    SignalError
+        A bad segment length or overlap.
+
+    Notes
+    -----
+    :func:`scipy.signal.spectrogram` (short-time Welch periodograms; Brandt, *Noise and
+    Vibration Analysis*, 2011, ch. 9).
+
+    Examples
+    --------
+    A chirp sin 2π(50t + 20t²) has the instantaneous frequency 50 + 40t Hz: 250 Hz at 5 s.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> sg = vl.spectrogram(np.sin(2 * np.pi * (50 + 20 * t) * t), fs)
+    >>> k = int(np.argmin(abs(sg.time_s - 5.0)))
+    >>> float(sg.frequency_hz[np.argmax(sg.psd[:, k])])
+    250.0
+    """
     from scipy.signal import spectrogram as _spectrogram
 
     data, fs, name, unit = as_1d(x, fs, what="spectrogram", channel=channel)

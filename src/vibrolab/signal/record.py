@@ -22,10 +22,37 @@ __all__ = ["Signal", "require_variance", "check_signal_fs", "units_tuple"]
 class Signal:
     """A sampled multi-channel recording.
 
-    ``data`` has shape ``(n_channels, n_samples)`` (float64, time on the last axis), ``fs`` is
-    the sampling rate in Hz, ``channels`` the channel names, ``units`` the unit of each channel
-    as declared (``"g (assumed)"``, ``"m/s^2"``, ``"N"``, ``"unknown"``), ``source`` where it
-    came from and ``metadata`` anything else the file said (``{"rpm": 1797.0}`` …).
+    Parameters
+    ----------
+    data : (n_channels, n_samples) array_like
+        The samples (float64, time on the last axis).
+    fs : float
+        Sampling rate, Hz (> 0).
+    channels : tuple of str
+        Channel names, one per row, distinct.
+    units : tuple of str
+        The unit of each channel as declared (``"g (assumed)"``, ``"m/s^2"``, ``"N"``,
+        ``"unknown"``); carried, never converted.
+    source : str, optional
+        Where it came from (a file name).
+    metadata : dict, optional
+        Anything else the file said (``{"rpm": 1797.0}`` …).
+
+    Raises
+    ------
+    SignalError
+        Complex or non-numeric samples, a wrong shape, an empty record, a bad ``fs``, or
+        channel names or units that do not match the rows.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> sig = vl.Signal(np.zeros((2, 500)), 1000.0, ("x", "y"), ("m/s^2", "m/s^2"))
+    >>> sig.n_channels, sig.n_samples, sig.duration, sig.dt
+    (2, 500, 0.5, 0.001)
+    >>> sig.index("y")
+    1
     """
 
     data: np.ndarray

@@ -110,13 +110,60 @@ MAX_FFT = 2**21
 
 def amplitude_spectrum(x, fs=None, *, window="hann", scaling="peak", n_per_segment=None, overlap=0.5,
                        n_fft=None, detrend=True, channels=None, units=None) -> Spectrum:
-    """Amplitude spectrum of ``x`` (a Signal, or an array with ``fs`` in Hz).
+    """Amplitude spectrum of a record (one-sided, in the unit of the signal).
 
-    ``window``: see :mod:`vibrolab.signal.windows` (``"flattop"`` for amplitude accuracy).
-    ``scaling``: ``"peak"`` (a sine of amplitude a reads a) or ``"rms"`` (reads a/√2).
-    ``n_per_segment``: segment length for averaging (default: whole record, no averaging);
-    ``overlap``: fraction between segments; ``n_fft``: FFT length ≥ segment (zero padding).
-    ``detrend``: remove each segment's mean first (the DC line then reads ≈ 0).
+    Parameters
+    ----------
+    x : Signal or array_like
+        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
+    fs : float, optional
+        Sampling rate, Hz (needed for an array).
+    window : str, optional
+        ``"hann"`` (default), ``"flattop"`` (amplitude accuracy), ``"rectangular"``, ...
+    scaling : str, optional
+        ``"peak"`` (a sine of amplitude a reads a) or ``"rms"`` (reads a/√2).
+    n_per_segment : int, optional
+        Segment length for averaging (default: the whole record, no averaging).
+    overlap : float, optional
+        Fraction in [0, 1) between segments.
+    n_fft : int, optional
+        FFT length >= segment (zero padding).
+    detrend : bool, optional
+        Remove each segment's mean first (the DC line then reads ≈ 0).
+    channels : sequence of str, optional
+        Channel names for an array.
+    units : str or sequence of str, optional
+        Units for an array.
+
+    Returns
+    -------
+    Spectrum
+        ``frequency_hz`` (n_f,), ``amplitude`` (n_channels, n_f), ``resolution_hz``,
+        ``peaks(n)``.
+
+    Raises
+    ------
+    SignalError
+        A record shorter than 2 samples, a bad scaling, segment, overlap or FFT length.
+
+    Notes
+    -----
+    A_k = 2 X_k / Σw (Heinzel, Rüdiger & Schilling 2002, "Spectrum and spectral density
+    estimation by the DFT", §9); averages are r.m.s. over segments (Welch 1967; Brandt,
+    *Noise and Vibration Analysis*, 2011, ch. 9).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 1000.0
+    >>> t = np.arange(10_000) / fs
+    >>> spec = vl.amplitude_spectrum(2.0 * np.sin(2 * np.pi * 50.0 * t), fs, window="flattop")
+    >>> spec.resolution_hz, round(float(spec.amplitude.max()), 4)
+    (0.1, 2.0)
+    >>> peak = spec.peaks(1)[0]
+    >>> round(peak.frequency_hz, 3), round(peak.amplitude, 4)
+    (50.0, 2.0)
     """
     data, fs, chans, un = as_channels(x, fs, what="spectrum", channels=channels, units=units)
     if scaling not in ("peak", "rms"):
