@@ -154,5 +154,48 @@ class CircleFit:
 
 
 def circle_fit(frf, frequency_hz=None, *, near_hz=None, **options) -> ModalFit:
-    """One-line form of :class:`CircleFit`."""
+    """Identify one mode by the circle fit of the Nyquist plot near ``near_hz``.
+
+    Parameters
+    ----------
+    frf : FRFEstimate or array_like
+        An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
+        (n_outputs, n_f) with ``frequency_hz``.
+    frequency_hz : (n_f,) array_like, optional
+        Hz, for an array ``frf``.
+    near_hz : float, optional
+        Approximate resonance, Hz (default: the largest peak in the band).
+    **options
+        ``fmin``, ``fmax`` (band, Hz), ``n_bandwidths`` (default 2), ``frf_type``, ``output``.
+
+    Returns
+    -------
+    ModalFit
+        ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
+        (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.
+
+    Raises
+    ------
+    SignalError
+        No peak in the band, too few points on the circle.
+
+    Notes
+    -----
+    Near a resonance the Nyquist plot of a single mode is (nearly) a circle; ωn is where the
+    sweep rate of the angle along it is largest and ζ follows from the angles of points
+    either side (Ewins, *Modal Testing*, 2nd ed., §4.3; Kåsa's algebraic circle fit).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> f = np.linspace(1.0, 20.0, 2000)
+    >>> w = 2 * np.pi * f
+    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
+    ...     wn = 2 * np.pi * fn
+    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    >>> fit = vl.circle_fit(receptance(5.0, 0.02), f, near_hz=5.0)
+    >>> round(float(fit.natural_frequencies_hz[0]), 4), round(float(fit.damping_ratios[0]), 4)
+    (5.0, 0.02)
+    """
     return CircleFit(near_hz, **options).fit(frf, frequency_hz).result_

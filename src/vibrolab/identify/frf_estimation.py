@@ -133,15 +133,56 @@ def _stack(records, what):
 class FRFEstimator:
     """Estimate an FRF from force and response records (options here, data in :meth:`fit`).
 
+    After :meth:`fit` the estimate is ``frf_`` (an ``FRFEstimate``: ``frequency_hz``, ``frf``
+    (n_outputs, n_f), ``coherence``, ``magnitude``, ``band(fmin, fmax)``).
+
     Parameters
     ----------
-    estimator : "H1" (default) or "H2".
-    force_window, response_window : window specs applied to whole records (impact tests:
-        ``"force:0.01"`` and ``"exponential:0.01"``); default rectangular.
-    n_per_segment : split each record into segments of this length (continuous excitation);
-        then ``window`` (default Hann) applies to both channels and ``overlap`` between segments.
-    n_fft : FFT length (zero padding) — at least the record/segment length.
-    frf_type : "receptance", "mobility" or "accelerance" if known (used by the identifiers).
+    estimator : str, optional
+        ``"H1"`` (default) or ``"H2"``.
+    force_window, response_window : str, optional
+        Window specs applied to whole records (impact tests: ``"force:0.01"`` and
+        ``"exponential:0.01"``); default rectangular.
+    n_per_segment : int, optional
+        Split each record into segments of this length (continuous excitation); ``window``
+        (default Hann) then applies to both channels, with ``overlap`` between segments.
+    window : str, optional
+        Segment window.
+    overlap : float, optional
+        Fraction in [0, 1).
+    n_fft : int, optional
+        FFT length (zero padding), at least the record or segment length.
+    frf_type : str, optional
+        ``"receptance"``, ``"mobility"`` or ``"accelerance"`` if known (used by the identifiers).
+
+    Raises
+    ------
+    SignalError
+        An unknown estimator, window or FRF type, an overlap outside [0, 1); from
+        :meth:`fit`, records of different lengths or with NaN.
+
+    Notes
+    -----
+    H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
+    coherence γ² = |G_fx|²/(G_ff G_xx) (Ewins, *Modal Testing*, 2nd ed., §3.9; Bendat &
+    Piersol, *Random Data*, 4th ed., §9.1).
+
+    Examples
+    --------
+    Random force on m = 1 kg, fn = 5 Hz: the static receptance is 1/k = 1/(2π·5)² m/N.
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> wn = 2 * np.pi * 5.0                                  # 5 Hz, ζ = 0.02, m = 1 kg
+    >>> s = vl.System.from_matrices(1.0, wn ** 2, damping=2 * 0.02 * wn, dofs=["x"])
+    >>> fs = 200.0
+    >>> force = np.random.default_rng(0).standard_normal(16384)
+    >>> response = vl.simulate(s, np.arange(16384) / fs, forces={"x": force})["x"]
+    >>> est = vl.FRFEstimator(n_per_segment=2000).fit(force, response, fs).frf_
+    >>> est.n_averages, f"{abs(est.frf[0, 0]):.4g}", f"{1 / wn ** 2:.4g}"
+    (15, '0.001013', '0.001013')
+    >>> bool(est.coherence[0, 25] > 0.99)                      # 2.5 Hz
+    True
     """
 
     def __init__(self, estimator="H1", *, force_window="rectangular", response_window="rectangular",
@@ -275,5 +316,48 @@ class FRFEstimator:
 
 
 def estimate_frf(force, response, fs, *, estimator="H1", **options) -> FRFEstimate:
-    """One-line form: ``estimate_frf(f, x, fs, force_window="force:0.01", ...)`` → FRFEstimate."""
+    """Estimate an FRF from force and response records in one call.
+
+    Parameters
+    ----------
+    force : (n,) or (n_hits, n) array_like
+        Force samples (several hits are averaged).
+    response : array_like
+        The same shape, or (n_hits, n_responses, n) for several outputs.
+    fs : float
+        Sampling rate, Hz.
+    estimator : str, optional
+        ``"H1"`` (default) or ``"H2"``.
+    **options
+        As :class:`FRFEstimator` (``n_per_segment``, windows, ``n_fft``, ``frf_type``).
+
+    Returns
+    -------
+    FRFEstimate
+        ``frequency_hz``, ``frf`` (n_outputs, n_f), ``coherence``, ``magnitude``, ``band()``.
+
+    Raises
+    ------
+    SignalError
+        Bad options, records of different lengths or with NaN, a bad ``fs``.
+
+    Notes
+    -----
+    H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
+    coherence γ² = |G_fx|²/(G_ff G_xx) (Ewins, *Modal Testing*, 2nd ed., §3.9; Bendat &
+    Piersol, *Random Data*, 4th ed., §9.1).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> wn = 2 * np.pi * 5.0                                  # 5 Hz, ζ = 0.02, m = 1 kg
+    >>> s = vl.System.from_matrices(1.0, wn ** 2, damping=2 * 0.02 * wn, dofs=["x"])
+    >>> fs = 200.0
+    >>> force = np.random.default_rng(0).standard_normal(16384)
+    >>> response = vl.simulate(s, np.arange(16384) / fs, forces={"x": force})["x"]
+    >>> est = vl.estimate_frf(force, response, fs, n_per_segment=2000)
+    >>> est.estimator, f"{abs(est.frf[0, 0]):.4g}", f"{1 / wn ** 2:.4g}"     # 1/k at 0 Hz
+    ('H1', '0.001013', '0.001013')
+    """
     return FRFEstimator(estimator, **options).fit(force, response, fs).frf_

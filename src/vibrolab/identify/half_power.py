@@ -262,6 +262,48 @@ class HalfPower:
 
 
 def damping_from_half_power(frequency_hz, amplitude, **options) -> HalfPowerResult:
-    """One-line form: ``damping_from_half_power(f, |X|).damping_ratio``; options as :class:`HalfPower`."""
+    """Damping ratio and natural frequency from an amplitude curve by its half-power points.
+
+    Parameters
+    ----------
+    frequency_hz : (n,) array_like
+        Hz, increasing.
+    amplitude : (n,) array_like
+        The FRF magnitude (or any response amplitude) at those frequencies.
+    **options
+        ``method`` (``"exact"``, default, exact for a viscously damped SDOF, or
+        ``"approximate"``: ζ = Δf/(2 f_peak)), ``response`` (``"displacement"``, default,
+        ``"velocity"`` or ``"acceleration"``), ``interpolation`` (``"cubic"`` or ``"linear"``).
+
+    Returns
+    -------
+    HalfPowerResult
+        ``damping_ratio``, ``natural_frequency`` (rad/s), ``natural_frequency_hz``,
+        ``bandwidth_hz``, ``quality_factor``, ``summary()``.
+
+    Raises
+    ------
+    ParameterError
+        Bad options.
+    SignalError
+        Arrays of different shapes, or a peak whose half-power points are not in the data.
+
+    Notes
+    -----
+    The amplitude falls to peak/√2 at f1 and f2; ζ ≈ (f2 − f1)/(2 fn) for light damping
+    (Rao, *Mechanical Vibrations*, 6th ed., §3.4); the exact method inverts the SDOF
+    half-power relation (see :meth:`SDOF.half_power_frequencies`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> f = np.linspace(1.0, 20.0, 2000)
+    >>> w, wn = 2 * np.pi * f, 2 * np.pi * 5.0
+    >>> amplitude = abs(1 / (wn ** 2 - w ** 2 + 2j * 0.02 * wn * w))
+    >>> r = vl.damping_from_half_power(f, amplitude)
+    >>> round(r.damping_ratio, 4), round(r.natural_frequency_hz, 4)
+    (0.02, 5.0)
+    """
     source = options.pop("source", "amplitude curve")
     return HalfPower(**options).fit(frequency_hz, amplitude, source=source).result_

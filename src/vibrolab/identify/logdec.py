@@ -383,6 +383,52 @@ class LogDecrement:
 
 
 def damping_from_decay(time, displacement, **options) -> LogDecrementResult:
-    """One-line form: ``damping_from_decay(t, x).damping_ratio``; options as :class:`LogDecrement`."""
+    """Damping ratio and natural frequency from a free-decay record (logarithmic decrement).
+
+    Parameters
+    ----------
+    time : (n,) array_like
+        s, increasing.
+    displacement : (n,) array_like
+        The decaying record (any unit: displacement, velocity or acceleration).
+    **options
+        ``min_relative_amplitude`` (extrema below this fraction of the first are dropped,
+        default 0.02), ``noise_floor`` (and those below this many noise standard deviations,
+        default 6), ``fit_offset`` (estimate the rest position, default True),
+        ``max_extrema``.
+
+    Returns
+    -------
+    LogDecrementResult
+        ``damping_ratio``, ``logarithmic_decrement``, ``natural_frequency_hz``,
+        ``damped_natural_frequency_hz``, ``envelope(t)``, ``summary()``, ``plot()``.
+
+    Raises
+    ------
+    ParameterError
+        Bad options.
+    SignalError
+        Arrays of different lengths, or fewer than three usable extrema.
+
+    Notes
+    -----
+    δ = (1/n) ln(x_i/x_(i+n)) and ζ = δ/√(4π² + δ²) (Rao, *Mechanical Vibrations*, 6th ed.,
+    §2.6; Inman, *Engineering Vibration*, 4th ed., §1.6), fitted over every usable extremum.
+
+    Examples
+    --------
+    x = e^(−ζωn t) cos ωd t with fn = 4 Hz, ζ = 0.03:
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> t = np.linspace(0.0, 5.0, 5001)
+    >>> wn, zeta = 2 * np.pi * 4.0, 0.03
+    >>> x = np.exp(-zeta * wn * t) * np.cos(wn * np.sqrt(1 - zeta ** 2) * t)
+    >>> r = vl.damping_from_decay(t, x)
+    >>> round(float(r.damping_ratio), 4), round(float(r.natural_frequency_hz), 3)
+    (0.03, 4.0)
+    >>> round(float(r.logarithmic_decrement), 4), round(float(2 * np.pi * zeta / np.sqrt(1 - zeta ** 2)), 4)
+    (0.1886, 0.1886)
+    """
     source = options.pop("source", "decay record")
     return LogDecrement(**options).fit(time, displacement, source=source).result_

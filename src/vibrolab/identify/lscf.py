@@ -64,18 +64,58 @@ class StabilisationDiagram:
 
 
 class LSCF:
-    """LSCF modal identification (options here; data in :meth:`fit`).
+    """LSCF (PolyMAX-type) modal identification of FRFs (options here; data in :meth:`fit`).
+
+    After :meth:`fit`: ``result_`` (a ``ModalFit``) and the stabilisation diagram.
 
     Parameters
     ----------
-    n_modes : number of modes to return (default: every cluster stable over ≥ half the orders).
-    max_order : highest denominator order (number of poles incl. conjugates); default
+    n_modes : int, optional
+        Number of modes to return (default: every cluster stable over at least half the orders).
+    max_order : int, optional
+        Highest denominator order (number of poles incl. conjugates); default
         ``max(4 n_modes + 8, 24)``, at most 120.
-    fmin, fmax : band in Hz (default: the whole FRF above 0 Hz).
-    frf_type : "receptance" | "mobility" | "accelerance" (for the residues; default taken
-        from the FRF estimate, else receptance).
-    stability_frequency_tol, stability_damping_tol : relative tolerances between orders.
-    max_damping_ratio : poles more damped than this are discarded as computational.
+    fmin, fmax : float, optional
+        Band, Hz (default: the whole FRF above 0 Hz).
+    frf_type : str, optional
+        ``"receptance"``, ``"mobility"`` or ``"accelerance"`` (for the residues; default from
+        the FRF estimate, else receptance).
+    stability_frequency_tol, stability_damping_tol : float, optional
+        Relative tolerances between orders for a pole to count as stable.
+    max_damping_ratio : float, optional
+        Poles more damped than this are discarded as computational.
+    residuals : tuple of str, optional
+        Residual terms of the LSFD step (``"upper"``, ``"lower"``).
+
+    Raises
+    ------
+    SignalError
+        A bad ``n_modes``; from :meth:`fit`, no stable poles in the band.
+
+    Notes
+    -----
+    Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
+    implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
+    Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
+    stabilisation diagram over orders, then least-squares frequency-domain residues (Ewins,
+    *Modal Testing*, 2nd ed., §4.4).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
+    λ = −ζωn + iωd and the residue −i/(2 m ωd).
+
+    Examples
+    --------
+    Two modes (5 Hz, ζ = 0.02 and 12 Hz, ζ = 0.03) of a closed-form receptance:
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> f = np.linspace(1.0, 20.0, 2000)
+    >>> w = 2 * np.pi * f
+    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
+    ...     wn = 2 * np.pi * fn
+    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    >>> H = receptance(5.0, 0.02) + receptance(12.0, 0.03)
+    >>> fit = vl.LSCF(n_modes=2).fit(H, f).result_
+    >>> fit.natural_frequencies_hz.round(4).tolist(), fit.damping_ratios.round(4).tolist()
+    ([5.0, 12.0], [0.02, 0.03])
     """
 
     def __init__(self, n_modes=None, *, max_order=None, fmin=None, fmax=None, frf_type=None,
@@ -218,5 +258,55 @@ class LSCF:
 
 
 def lscf(frf, frequency_hz=None, *, n_modes=None, **options) -> ModalFit:
-    """One-line form of :class:`LSCF`: returns the :class:`~vibrolab.identify.modal_fit.ModalFit`."""
+    """Identify modes from FRFs by LSCF in one call.
+
+    Parameters
+    ----------
+    frf : FRFEstimate or array_like
+        An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
+        (n_outputs, n_f) with ``frequency_hz``.
+    frequency_hz : (n_f,) array_like, optional
+        Hz, for an array ``frf``.
+    n_modes : int, optional
+        Number of modes (default: every stable cluster).
+    **options
+        As :class:`LSCF`.
+
+    Returns
+    -------
+    ModalFit
+        ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
+        (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.
+
+    Raises
+    ------
+    SignalError
+        No stable poles in the band, a bad FRF.
+
+    Notes
+    -----
+    Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
+    implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
+    Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
+    stabilisation diagram over orders, then least-squares frequency-domain residues (Ewins,
+    *Modal Testing*, 2nd ed., §4.4).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
+    λ = −ζωn + iωd and the residue −i/(2 m ωd).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> f = np.linspace(1.0, 20.0, 2000)
+    >>> w = 2 * np.pi * f
+    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
+    ...     wn = 2 * np.pi * fn
+    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    >>> H = receptance(5.0, 0.02) + receptance(12.0, 0.03)
+    >>> fit = vl.lscf(H, f, n_modes=2)
+    >>> fit.natural_frequencies_hz.round(4).tolist(), fit.damping_ratios.round(4).tolist()
+    ([5.0, 12.0], [0.02, 0.03])
+    >>> wd = 2 * np.pi * 5.0 * np.sqrt(1 - 0.02 ** 2)
+    >>> round(float(fit.residues[0, 0].imag), 5), round(float(-1 / (2 * wd)), 5)     # −i/(2 m ωd)
+    (-0.01592, -0.01592)
+    """
     return LSCF(n_modes, **options).fit(frf, frequency_hz).result_
