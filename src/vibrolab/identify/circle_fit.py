@@ -183,7 +183,7 @@ def circle_fit(frf, frequency_hz=None, *, near_hz=None, **options) -> ModalFit:
     -----
     Near a resonance the Nyquist plot of a single mode is (nearly) a circle; ωn is where the
     sweep rate of the angle along it is largest and ζ follows from the angles of points
-    either side (Ewins, *Modal Testing*, 2nd ed., §4.3; Kåsa's algebraic circle fit).
+    either side (Ewins, *Modal Testing*, 2nd ed., ch. 4; Kåsa's algebraic circle fit, 1976).
 
     Examples
     --------

@@ -170,7 +170,7 @@ def sdof_curve_fit(frf, frequency_hz=None, *, near_hz=None, **options) -> ModalF
     -----
     Non-linear least squares of the single-mode receptance (mobility, accelerance)
     R/(ωn² − ω² + 2iζωnω) plus a constant residual over a few half-power bandwidths
-    (Ewins, *Modal Testing*, 2nd ed., §4.3).
+    (Ewins, *Modal Testing*, 2nd ed., ch. 4).
 
     Examples
     --------

@@ -164,8 +164,8 @@ class FRFEstimator:
     Notes
     -----
     H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = |G_fx|²/(G_ff G_xx) (Ewins, *Modal Testing*, 2nd ed., §3.9; Bendat &
-    Piersol, *Random Data*, 4th ed., §9.1).
+    coherence γ² = |G_fx|²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
+    Ewins, *Modal Testing*, 2nd ed., ch. 3).
 
     Examples
     --------
@@ -344,8 +344,8 @@ def estimate_frf(force, response, fs, *, estimator="H1", **options) -> FRFEstima
     Notes
     -----
     H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = |G_fx|²/(G_ff G_xx) (Ewins, *Modal Testing*, 2nd ed., §3.9; Bendat &
-    Piersol, *Random Data*, 4th ed., §9.1).
+    coherence γ² = |G_fx|²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
+    Ewins, *Modal Testing*, 2nd ed., ch. 3).
 
     Examples
     --------

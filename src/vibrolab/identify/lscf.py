@@ -97,8 +97,8 @@ class LSCF:
     Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
     implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
     Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
-    stabilisation diagram over orders, then least-squares frequency-domain residues (Ewins,
-    *Modal Testing*, 2nd ed., §4.4).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
+    stabilisation diagram over orders, then least-squares frequency-domain residues of the
+    pole–residue model (Ewins, *Modal Testing*, 2nd ed., ch. 2).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
     λ = −ζωn + iωd and the residue −i/(2 m ωd).
 
     Examples
@@ -288,8 +288,8 @@ def lscf(frf, frequency_hz=None, *, n_modes=None, **options) -> ModalFit:
     Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
     implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
     Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
-    stabilisation diagram over orders, then least-squares frequency-domain residues (Ewins,
-    *Modal Testing*, 2nd ed., §4.4).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
+    stabilisation diagram over orders, then least-squares frequency-domain residues of the
+    pole–residue model (Ewins, *Modal Testing*, 2nd ed., ch. 2).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
     λ = −ζωn + iωd and the residue −i/(2 m ωd).
 
     Examples
