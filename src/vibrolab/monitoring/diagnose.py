@@ -229,17 +229,80 @@ def diagnose(
     speed_profile_hz=None,
     order_tracking: bool | None = None,
 ) -> Diagnosis:
-    """Diagnose ``signal`` (a :class:`vibrolab.signal.record.Signal`, or a 1-D array with ``fs``).
+    """Diagnose a vibration recording: severity, bearing, shaft and gear faults, with the evidence.
 
-    The machine gives the components; without one, ``bearing`` (designation or
-    :class:`Bearing`) and ``speed_hz`` describe a single shaft with one bearing.  Speed
-    priority: ``speed_hz`` > the recording's own speed (CWRU RPM, MFPT rate) > the machine file.
+    Parameters
+    ----------
+    signal : Signal or array_like
+        The recording (acceleration), or a 1-D array with ``fs``.
+    machine : Machine, optional
+        The machine (components and speeds).  Without one, ``bearing`` and ``speed_hz``
+        describe a single shaft with one bearing.
+    fs : float, optional
+        Sampling rate, Hz, for an array.
+    channel : str or int, optional
+        The channel of a multi-channel Signal.
+    bearing : Bearing or str, optional
+        A bearing (or its designation, ``"6205"``) when there is no machine.
+    speed_hz : float, optional
+        Shaft speed, Hz.  Priority: ``speed_hz`` > the recording's own speed (CWRU RPM, MFPT
+        rate) > the machine file.
+    band_hz : tuple of float, optional
+        Envelope band, Hz (default: chosen by the kurtogram / full band).
+    prewhiten : bool, optional
+        Cepstrum pre-whitening before the envelope.
+    resolution_hz : float, optional
+        Spectral resolution, Hz.
+    refine_speed : bool, optional
+        Refine the speed from the 1× line (±2 %).
+    units : str, optional
+        The acceleration unit (``"g"``, ``"m/s^2"``) when the recording does not say.
+    severity_class : str, optional
+        ISO 10816 class (``"iso_10816_1.class_I"``, ...).
+    thresholds : RuleThresholds, optional
+        The rule thresholds.
+    speed_profile_hz : array_like, optional
+        Speed per sample, Hz, for order tracking.
+    order_tracking : bool, optional
+        Force computed order tracking on or off (default: on when the speed varies by more
+        than 0.5 %).
 
-    Varying speed: when the machine's reference shaft names a tachometer channel present in the
-    recording, or ``speed_profile_hz`` gives a speed estimate per sample, the record is
-    resampled at constant shaft-angle steps (computed order tracking, :mod:`.order`) and
-    analysed as if it ran at its mean speed.  ``order_tracking`` forces it on/off; by default it
-    is on when the speed varies by more than 0.5 %.
+    Returns
+    -------
+    Diagnosis
+        ``verdict`` (``"fault"``, ``"no_fault"``, ``"inconclusive"``), ``findings`` (the rules
+        that fired), ``checked`` (every rule with its indicator), ``severity``, ``summary()``,
+        ``plot()``.
+
+    Raises
+    ------
+    SignalError
+        A bad recording, rate, channel or band.
+    ParameterError
+        No shaft speed known (nor in the recording or the machine).
+    ModelError
+        An unknown bearing designation.
+
+    Notes
+    -----
+    Bearing faults from the squared envelope spectrum (Randall & Antoni, *Mech. Syst. Signal
+    Process.* 25 (2011); REFERENCE §3.1), shaft faults by the classic spectral rules
+    (REFERENCE §2), severity as the 10–1000 Hz velocity r.m.s. against ISO 10816-1 zones
+    (REFERENCE §4.1).
+
+    Examples
+    --------
+    A strong 1× line (0.5 g at 25 Hz): unbalance, and a velocity r.m.s. of
+    0.5·9.80665/(2π·25)/√2 = 22.1 mm/s (zone D of class I).
+
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 12000.0
+    >>> t = np.arange(int(4 * fs)) / fs
+    >>> x = 0.5 * np.sin(2 * np.pi * 25.0 * t) + 0.01 * np.random.default_rng(0).standard_normal(t.size)
+    >>> d = vl.diagnose(x, fs=fs, bearing="6205", speed_hz=25.0, units="g")
+    >>> d.verdict, d.findings[0].fault, d.severity.zone, round(d.severity.velocity_rms_mm_s, 1)
+    ('fault', 'unbalance', 'D', 22.1)
     """
     th = thresholds
     rec = prepare_recording(signal, fs=fs, channel=channel, units=units, machine=machine)

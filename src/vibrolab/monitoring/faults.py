@@ -75,9 +75,46 @@ class BearingFrequencies:
 
 
 def bearing_frequencies(bearing: Bearing, shaft_hz: float) -> BearingFrequencies:
-    """BPFO, BPFI, BSF, FTF of ``bearing`` with the inner ring at ``shaft_hz`` (Hz).
+    """Defect frequencies BPFO, BPFI, BSF and FTF of a rolling-element bearing.
 
-    Randall & Antoni (2011) eqs. (1)–(4), REFERENCE §1.1; outer ring stationary, no slip.
+    Parameters
+    ----------
+    bearing : Bearing
+        The geometry: ``n_elements`` n, ``element_diameter`` d (m), ``pitch_diameter`` D (m),
+        ``contact_angle`` φ (rad); from a machine file or
+        ``vibrolab.monitoring.machine.lookup_bearing("6205")``.
+    shaft_hz : float
+        f, the inner-ring speed, Hz (outer ring stationary).
+
+    Returns
+    -------
+    BearingFrequencies
+        ``bpfo_hz``, ``bpfi_hz``, ``bsf_hz``, ``ftf_hz`` (Hz) and ``shaft_hz``.
+
+    Raises
+    ------
+    ParameterError
+        A speed that is not positive and finite.
+
+    Notes
+    -----
+    With r = (d/D) cos φ: BPFO = (n/2) f (1 − r), BPFI = (n/2) f (1 + r),
+    BSF = (D/(2d)) f (1 − r²), FTF = (f/2)(1 − r) (Randall & Antoni, "Rolling element bearing
+    diagnostics — a tutorial", *Mech. Syst. Signal Process.* 25 (2011), eqs. 1–4;
+    REFERENCE §1.1); no slip.
+
+    Examples
+    --------
+    The CWRU drive-end 6205 bearing (n = 9, d = 7.94 mm, D = 39.04 mm) at 1797 rpm:
+    BPFO = 3.5848 × shaft speed (REFERENCE §1.2).
+
+    >>> import vibrolab as vl
+    >>> from vibrolab.monitoring.machine import lookup_bearing
+    >>> b = vl.bearing_frequencies(lookup_bearing("6205"), 1797 / 60)
+    >>> round(b.bpfo_hz, 2), round(b.bpfo_hz / b.shaft_hz, 4)
+    (107.36, 3.5848)
+    >>> round(b.bpfi_hz, 2), round(b.bsf_hz, 2), round(b.ftf_hz, 3)
+    (162.19, 70.58, 11.929)
     """
     f = check_speed(shaft_hz, f"bearing '{bearing.name}': shaft speed")
     r = bearing.diameter_ratio
@@ -147,7 +184,69 @@ class FaultFrequencies:
 
 
 def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int = 2) -> FaultFrequencies:
-    """Every forcing frequency of ``machine`` (shaft speeds must be known)."""
+    """Every forcing frequency of a machine: shaft orders, gear mesh and sidebands, bearing, belt,
+    fan and motor lines.
+
+    Parameters
+    ----------
+    machine : Machine
+        From :func:`load_machine`; shafts without a known speed are left out.
+    shaft_orders : int, optional
+        Shaft harmonics to list (default 3).
+    sidebands : int, optional
+        Gear-mesh sidebands on each side (default 2).
+
+    Returns
+    -------
+    FaultFrequencies
+        ``lines`` (sorted by frequency, each with its formula), ``shafts``, ``gears``,
+        ``bearings``; ``summary()``, ``to_dict()``.
+
+    Raises
+    ------
+    ParameterError
+        A shaft speed that is not positive and finite.
+
+    Notes
+    -----
+    Gear mesh GMF = z·f_shaft, hunting tooth GMF·gcd(z1, z2)/(z1·z2), sidebands GMF ± k·f
+    (Randall, *Vibration-based Condition Monitoring*, 2011, ch. 2; REFERENCE §2); bearings
+    as :func:`bearing_frequencies`.
+
+    Examples
+    --------
+    A 35/70-tooth gear pair with the input at 1500 rpm: GMF = 35 × 25 Hz = 875 Hz, output
+    12.5 Hz.
+
+    >>> import os, tempfile
+    >>> import vibrolab as vl
+    >>> text = '''
+    ... [machine]
+    ... name = "gearbox"
+    ... [[shaft]]
+    ... name = "input"
+    ... speed = "1500 rpm"
+    ... [[shaft]]
+    ... name = "output"
+    ... [[gear]]
+    ... name = "pinion"
+    ... teeth = 35
+    ... shaft = "input"
+    ... meshes_with = "wheel"
+    ... [[gear]]
+    ... name = "wheel"
+    ... teeth = 70
+    ... shaft = "output"
+    ... '''
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "gearbox.toml")
+    ...     with open(path, "w") as f:
+    ...         _ = f.write(text)
+    ...     machine = vl.load_machine(path)
+    >>> ff = vl.fault_frequencies(machine)
+    >>> ff.shafts["output"]["speed_hz"], ff.gears["pinion"]["gear_mesh_hz"], ff.gears["pinion"]["hunting_tooth_hz"]
+    (12.5, 875.0, 12.5)
+    """
     lines: list[FaultLine] = []
     shafts = {}
     for s in machine.shafts:

@@ -458,7 +458,59 @@ _NUMERIC = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
 
 # ----------------------------------------------------------------------------- TOML
 def load_machine(path) -> Machine:
-    """Read a machine description TOML file (see the module docstring for the layout)."""
+    """Read a machine description (TOML) for condition monitoring.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A TOML file with ``[machine]``, ``[[shaft]]``, ``[[gear]]``, ``[[belt]]``,
+        ``[[bearing]]``, ``[[fan]]``, ``[[motor]]`` and ``[measurement]`` tables (layout in the
+        module docstring of ``vibrolab.monitoring.machine``; ``examples/machine_cwru.toml``).
+
+    Returns
+    -------
+    Machine
+        Shafts (speeds in Hz, propagated through gears f2 = f1·z1/z2 and belts
+        f2 = f1·D1/D2), bearings, gears, belts, fans, motors and the measurement settings.
+
+    Raises
+    ------
+    ModelError
+        Invalid TOML, a missing or unknown field, an unknown bearing designation, a shaft
+        whose speed cannot be resolved.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import vibrolab as vl
+    >>> text = '''
+    ... [machine]
+    ... name = "gearbox"
+    ... [[shaft]]
+    ... name = "input"
+    ... speed = "1500 rpm"
+    ... [[shaft]]
+    ... name = "output"
+    ... [[gear]]
+    ... name = "pinion"
+    ... teeth = 35
+    ... shaft = "input"
+    ... meshes_with = "wheel"
+    ... [[gear]]
+    ... name = "wheel"
+    ... teeth = 70
+    ... shaft = "output"
+    ... '''
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "gearbox.toml")
+    ...     with open(path, "w") as f:
+    ...         _ = f.write(text)
+    ...     machine = vl.load_machine(path)
+    >>> machine.name, [s.name for s in machine.shafts]
+    ('gearbox', ['input', 'output'])
+    >>> machine.shaft_speed_hz("output")           # 25 Hz × 35/70
+    12.5
+    """
     from ..validation import parse_toml
 
     path = Path(path)

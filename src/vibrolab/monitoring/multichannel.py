@@ -94,7 +94,41 @@ class MultiChannelDiagnosis:
 
 
 def diagnose_channels(signal, pairs, **options) -> MultiChannelDiagnosis:
-    """Diagnose each (channel, bearing) of ``pairs`` in ``signal``; options as :func:`diagnose`."""
+    """Diagnose each (channel, bearing) pair of a multi-channel recording.
+
+    Parameters
+    ----------
+    signal : Signal
+        The recording.
+    pairs : sequence of (str, str or Bearing)
+        ``(channel, bearing)``: the channel name and the bearing it measures.
+    **options
+        As :func:`diagnose` (``speed_hz``, ``machine``, ``units``, ...).
+
+    Returns
+    -------
+    MultiChannelDiagnosis
+        ``verdict`` over all channels, ``channels`` (one :class:`Diagnosis` each),
+        ``findings``, ``summary()``.
+
+    Raises
+    ------
+    SignalError
+        A channel that is not in the recording.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> fs = 12000.0
+    >>> t = np.arange(int(4 * fs)) / fs
+    >>> x = 0.5 * np.sin(2 * np.pi * 25.0 * t) + 0.01 * np.random.default_rng(0).standard_normal(t.size)
+    >>> noise = 0.01 * np.random.default_rng(1).standard_normal(t.size)
+    >>> sig = vl.Signal(np.vstack([x, noise]), fs, ("DE", "FE"), ("g", "g"))
+    >>> md = vl.diagnose_channels(sig, [("DE", "6205"), ("FE", "6203")], speed_hz=25.0)
+    >>> md.verdict, [d.verdict for d in md.channels]
+    ('fault', ['fault', 'no_fault'])
+    """
     pairs = tuple(parse_channel_bearing(p) if isinstance(p, str) else (str(p[0]), p[1]) for p in pairs)
     if not pairs:
         raise ParameterError("channels: give at least one (channel, bearing) pair")
