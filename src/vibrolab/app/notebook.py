@@ -13,9 +13,42 @@ from .compute import ModelChoice, compute_view
 
 
 def explore(model="quarter-car-2dof", *, params=None):
-    """An ipywidgets box for ``model`` (a library name, a model file path or a System).
+    """An interactive workbench (ipywidgets) for a model in a Jupyter notebook.
 
-    Returns the widget (display it, or let the notebook show the last expression).
+    Sliders for the model's parameters; the modes, FRF and time response update as they move.
+
+    Parameters
+    ----------
+    model : str or System, optional
+        A library name, a model file path or a System (default ``"quarter-car-2dof"``).
+    params : dict, optional
+        Starting parameter values (SI numbers or strings with units).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        The widget: display it, or let the notebook show the last expression.
+
+    Raises
+    ------
+    VibrolabError
+        ipywidgets is not installed (``pip install 'vibrolab[notebook]'``).
+    ModelError
+        An unknown model.
+
+    Examples
+    --------
+    Outside a notebook the widget is built all the same (the mode table it prints is hidden
+    here); the quarter car's first mode is at 1.225 Hz, as :func:`modal_analysis` gives.
+
+    >>> import contextlib, io
+    >>> import vibrolab as vl
+    >>> with contextlib.redirect_stdout(io.StringIO()) as shown:
+    ...     box = vl.explore("quarter-car-2dof")
+    >>> type(box).__name__, "1.225" in shown.getvalue()
+    ('VBox', True)
+    >>> round(float(vl.modal_analysis(vl.load_model("quarter-car-2dof")).natural_frequencies_hz[0]), 3)
+    1.225
     """
     try:
         import ipywidgets as w

@@ -33,7 +33,57 @@ def urgency(row: dict) -> tuple:
 
 
 class History:
-    """A history store opened by URL (``None``: ``vibrolab-history.db`` in the working folder)."""
+    """A machine-history store (SQLite or PostgreSQL) opened by URL: ingest recordings, trend
+    features, raise alarms.
+
+    Parameters
+    ----------
+    url : str, optional
+        A SQLAlchemy URL (``"sqlite:///plant.db"``, ``"postgresql+psycopg://..."``); None
+        means ``vibrolab-history.db`` in the working folder.
+    create : bool, optional
+        Create the store (and its schema) when it does not exist.
+
+    Raises
+    ------
+    HistoryError
+        A store that does not exist (without ``create``), or of another schema version.
+
+    Notes
+    -----
+    Each ingested recording is diagnosed (:func:`diagnose`) and its features stored; trends,
+    alarm levels (REFERENCE §10) and onset/forecast are computed per machine point.  Methods:
+    ``add_machine``, ``add_point``, ``ingest``, ``measurements`` (a pandas DataFrame),
+    ``trend``, ``alarms``, ``acknowledge``, ``status``, ``export``; usable as a context
+    manager.
+
+    Examples
+    --------
+    Two days of a growing 1× line on the CWRU rig (velocity r.m.s. = a/(2π f)/√2: 1.84 and
+    18.4 mm/s for 0.05 g and 0.5 g at 29.95 Hz):
+
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> import vibrolab as vl
+    >>> folder = tempfile.TemporaryDirectory()
+    >>> fs = 12000.0
+    >>> t = np.arange(int(2 * fs)) / fs
+    >>> for day, g in ((5, 0.05), (6, 0.5)):
+    ...     x = g * np.sin(2 * np.pi * 29.95 * t) + 0.01 * np.random.default_rng(day).standard_normal(t.size)
+    ...     name = os.path.join(folder.name, f"2026-01-0{day}T08-00-00.csv")   # the time stamp
+    ...     np.savetxt(name, np.c_[t, x], delimiter=",", header="time,DE", comments="")
+    >>> with vl.History("sqlite:///" + os.path.join(folder.name, "plant.db"), create=True) as h:
+    ...     _ = h.add_machine("examples/machine_cwru.toml")
+    ...     report = h.ingest(sorted(os.path.join(folder.name, f) for f in os.listdir(folder.name)
+    ...                              if f.endswith(".csv")), machine="CWRU bearing test rig", point="DE", units="g")
+    ...     table = h.measurements()
+    ...     status = h.status()
+    >>> len(report.added), table["velocity_rms_mm_s"].round(1).tolist(), table["zone"].tolist()
+    (2, [1.8, 18.4], ['C', 'D'])
+    >>> status[0]["verdict"], status[0]["top_fault"]
+    ('fault', 'unbalance')
+    >>> folder.cleanup()
+    """
 
     def __init__(self, url=None, *, create: bool = False):
         self.store = Store(url, create=create)

@@ -8,7 +8,32 @@ from ..exceptions import ModelError
 
 
 def load_rotor(path_or_name):
-    """A Rotor from a rotor TOML file or a library rotor name (``jeffcott``, ``overhung-fan``, ``compressor``)."""
+    """Load a Rotor from a rotor TOML file or a library rotor name.
+
+    Parameters
+    ----------
+    path_or_name : str or os.PathLike
+        A rotor file (TOML with units; the format is in ``vibrolab.rotor.spec``), or one of
+        the library rotors ``"jeffcott"``, ``"overhung-fan"``, ``"compressor"``.
+
+    Returns
+    -------
+    Rotor
+
+    Raises
+    ------
+    ModelError
+        Neither a file nor a library name, or an invalid rotor file.
+
+    Examples
+    --------
+    The library Jeffcott rotor: a 20 kg disk at mid-span of a 0.8 m, 30 mm shaft.
+
+    >>> import vibrolab as vl
+    >>> rotor = vl.load_rotor("jeffcott")
+    >>> rotor.name, len(rotor.shaft), rotor.disks[0].node, rotor.disks[0].mass
+    ('Jeffcott rotor', 8, 4, 20.0)
+    """
     from ..rotor.library import library_rotor, rotor_names
     from ..rotor.spec import rotor_from_spec
 

@@ -95,7 +95,7 @@ class Model:
     Notes
     -----
     Each element's deformation is δ = g·q + h·u and assembly is K += k g gᵀ, K_b += −k g hᵀ
-    (Rao, *Mechanical Vibrations*, 6th ed., §6.4–§6.5).  A rigid body's point at (x, y)
+    (Rao, *Mechanical Vibrations*, 6th ed., §6.4 and §6.7).  A rigid body's point at (x, y)
     moves z + x·θ + y·φ (small rotations).
 
     Examples

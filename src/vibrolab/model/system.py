@@ -103,7 +103,7 @@ class System:
     -----
     Each spring or damper has the deformation δ = g·q + h·u; with V = ½ k δ² and
     D = ½ c δ'², Lagrange's equations give K += k g gᵀ and K_b += −k g hᵀ (C, C_b likewise)
-    (Rao, *Mechanical Vibrations*, 6th ed., §6.4–§6.5; Meirovitch, *Fundamentals of
+    (Rao, *Mechanical Vibrations*, 6th ed., §6.4 and §6.7; Meirovitch, *Fundamentals of
     Vibrations*, §6.2).
 
     Examples

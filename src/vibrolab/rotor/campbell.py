@@ -99,7 +99,58 @@ class CampbellDiagram:
 
 
 def campbell(rotor: Rotor, speeds, *, n_modes: int = 6, orders=(1,), method: str = "reduced") -> CampbellDiagram:
-    """Whirl frequencies at every speed (rad/s, ascending; need not start at 0) and the criticals."""
+    """Campbell diagram: whirl frequencies over a speed range, and the critical speeds.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor.
+    speeds : array_like
+        Spin speeds Ω, rad/s (ascending; need not start at 0).
+    n_modes : int, optional
+        Whirl modes followed (default 6).
+    orders : sequence of float, optional
+        Excitation orders k of the lines ω = kΩ (default 1×).
+    method : str, optional
+        ``"reduced"`` (default: one reduced modal basis reused at every speed); any other
+        value solves the full eigenproblem at every speed.
+
+    Returns
+    -------
+    CampbellDiagram
+        ``speeds``, ``damped_natural_frequencies`` (n_speeds, n_modes) rad/s (and ``_hz``),
+        ``whirl`` (forward/backward per speed), ``logarithmic_decrements``,
+        ``critical_speeds`` (where a branch crosses kΩ, within the range), ``plot()``.
+
+    Raises
+    ------
+    ModelError
+        Speeds that are negative, not ascending or not finite; orders that are not positive.
+
+    Notes
+    -----
+    Critical speeds are found by the sign change of ω_d − kΩ between speeds and refined by
+    the secant method (Friswell et al., *Dynamics of Rotating Machines*, 2010, §7.4; Childs,
+    *Turbomachinery Rotordynamics*, 1993, ch. 3).
+
+    Examples
+    --------
+    At rest both whirl branches of a pinned-pinned shaft start at (π/L)² √(EI/ρA); the 1×
+    line crosses them there too (a slender shaft has little gyroscopic splitting):
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> from vibrolab.rotor.model import Bearing, ShaftElement
+    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
+    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
+    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
+    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    >>> cd = vl.campbell(rotor, [0.0, 400.0], n_modes=2)
+    >>> cd.damped_natural_frequencies[0].round(2).tolist()
+    [256.5, 256.5]
+    >>> [(round(c.speed, 1), c.whirl) for c in cd.critical_speeds]
+    [(256.4, 'backward'), (256.6, 'forward')]
+    """
     speeds = check_speed_range(speeds, where=f"{rotor.name}: Campbell speed range")
     orders = tuple(float(k) for k in orders)
     if not orders or any(not (k > 0) for k in orders):

@@ -120,7 +120,50 @@ class Bearing:
 
 @dataclass(frozen=True)
 class Rotor:
-    """Shaft elements end to end (element i joins nodes i and i+1), disks and bearings at nodes."""
+    """A finite-element rotor: shaft elements end to end, disks and bearings at nodes.
+
+    Element i joins nodes i and i + 1; each node has 4 dof (x, y, θx, θy).
+
+    Parameters
+    ----------
+    shaft : tuple of ShaftElement
+        Uniform (hollow) Timoshenko beam elements: ``length``, ``outer_diameter``,
+        ``inner_diameter`` (m), ``E``, ``G`` (Pa), ``rho`` (kg/m³), flags for shear, rotary
+        inertia and gyroscopic terms, Rayleigh ``alpha``/``beta``.
+    disks : tuple of Disk, optional
+        Rigid disks: ``node``, ``mass`` (kg), ``polar_inertia``, ``diametral_inertia`` (kg·m²).
+    bearings : tuple of Bearing, optional
+        Linear bearings or seals: ``node``, 2×2 stiffness ``kxx``… (N/m) and damping
+        ``cxx``… (N·s/m), constants or tables over ``speeds`` (rad/s).
+    name : str, optional
+        Display name.
+
+    Raises
+    ------
+    ModelError
+        No shaft elements, a disk or bearing at a node that does not exist, bad coefficients.
+
+    Notes
+    -----
+    M q'' + (C(Ω) + Ω G) q' + K(Ω) q = f(t) in fixed coordinates (Friswell et al., *Dynamics
+    of Rotating Machines*, 2010, ch. 5–6).  Rotor files: :func:`load_rotor`.
+
+    Examples
+    --------
+    A pinned-pinned uniform shaft: its first bending frequency is (π/L)² √(EI/ρA)
+    (Rao, *Mechanical Vibrations*, 6th ed., §8.5; REFERENCE §11).
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> from vibrolab.rotor.model import Bearing, ShaftElement
+    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
+    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
+    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
+    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    >>> cd = vl.campbell(rotor, [0.0, 200.0], n_modes=2)
+    >>> round(float(cd.damped_natural_frequencies[0, 0]), 2), round((math.pi / L) ** 2 * math.sqrt(EI / rhoA), 2)
+    (256.5, 256.5)
+    """
 
     shaft: tuple
     disks: tuple = ()

@@ -142,7 +142,53 @@ def find_peaks(speeds, amplitude) -> tuple:
 
 
 def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceResponse:
-    """Response at node ``probe`` to ``unbalance`` = [(node, U kg·m, phase rad), …] over ``speeds``."""
+    """Steady unbalance response of a rotor at a probe node over a range of speeds.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor.
+    unbalance : sequence of (int, float, float)
+        ``(node, U, phase)``: unbalance U = m e in kg·m at a node, phase in rad.
+    speeds : array_like
+        Spin speeds Ω, rad/s.
+    probe : int
+        The node whose motion is returned.
+
+    Returns
+    -------
+    UnbalanceResponse
+        ``x``, ``y`` (complex amplitudes, m), ``major_axis``, ``minor_axis`` of the orbit (m),
+        ``peaks`` (with the amplification factor), ``summary()``, ``plot()``.
+
+    Raises
+    ------
+    ModelError
+        No unbalance given, a node that does not exist, bad speeds.
+
+    Notes
+    -----
+    The force U Ω² e^(iΩt) at each unbalanced node drives (K(Ω) + iΩ(C(Ω) + ΩG) − Ω²M) q = f
+    (Friswell et al., *Dynamics of Rotating Machines*, 2010, §6.6); amplification factors by
+    the half-power method (API 684).
+
+    Examples
+    --------
+    Far below the critical speed the mid-span deflection is static: F L³/(48 EI) with
+    F = U Ω² (a simply supported beam, centre load).
+
+    >>> import math
+    >>> import vibrolab as vl
+    >>> from vibrolab.rotor.model import Bearing, ShaftElement
+    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
+    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
+    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
+    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    >>> r = vl.unbalance_response(rotor, [(10, 1e-3, 0.0)], [5.0], probe=10)
+    >>> F = 1e-3 * 5.0 ** 2
+    >>> round(float(r.major_axis[0] / (F * L ** 3 / (48 * EI))), 3)
+    1.0
+    """
     speeds = check_speed_range(speeds, where=f"{rotor.name}: unbalance speed range")
     probe = rotor.node_index(probe, where=f"{rotor.name}: probe")
     items = []

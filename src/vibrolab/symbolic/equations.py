@@ -112,15 +112,47 @@ class EquationsOfMotion:
 
 
 def equations_of_motion(system, method: str = "lagrange", *, forces="all") -> EquationsOfMotion:
-    """Derive the equations of motion of ``system`` symbolically.
+    """Derive the equations of motion of a lumped model symbolically (SymPy).
 
     Parameters
     ----------
     system : System
         Any lumped model (builder, model file or library); at most
-        :data:`~vibrolab.symbolic.energy.MAX_SYMBOLIC_DOFS` dofs.
-    method : ``"lagrange"`` (default), ``"newton"`` or ``"energy"``.
-    forces : ``"all"`` (a force/moment F_i(t) on every dof), ``()`` for none, or dof labels.
+        ``vibrolab.symbolic.energy.MAX_SYMBOLIC_DOFS`` dofs.
+    method : str, optional
+        ``"lagrange"`` (default), ``"newton"`` or ``"energy"``.
+    forces : str or sequence of str, optional
+        ``"all"`` (a force or moment F_i(t) on every dof), ``()`` for none, or dof labels.
+
+    Returns
+    -------
+    EquationsOfMotion
+        Symbolic ``mass_matrix``, ``damping_matrix``, ``stiffness_matrix`` (SymPy matrices in
+        the element names), ``kinetic_energy``, ``potential_energy``, ``dissipation``, the
+        equations; ``numeric()`` gives (M, C, K) with the model's values; ``to_text()``,
+        ``to_latex()``.
+
+    Raises
+    ------
+    ModelError
+        Too many dofs, an unknown method or force dof.
+
+    Notes
+    -----
+    Lagrange's equations d/dt(∂T/∂q') − ∂T/∂q + ∂V/∂q + ∂D/∂q' = F with T = ½ Σ m q'²,
+    V = ½ Σ k δ², D = ½ Σ c δ'² (Rao, *Mechanical Vibrations*, 6th ed., §6.7).
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> eom = vl.equations_of_motion(vl.load_model("quarter-car-2dof"))
+    >>> eom.stiffness_matrix.tolist()
+    [[k_suspension, -k_suspension], [-k_suspension, k_suspension + k_tyre]]
+    >>> eom.mass_matrix.tolist()
+    [[m_body, 0], [0, m_wheel]]
+    >>> M, C, K = eom.numeric()
+    >>> K.tolist()
+    [[16000.0, -16000.0], [-16000.0, 176000.0]]
     """
     from .energy import symbolic_model
     from .lagrange import lagrange_expressions, lagrange_terms
