@@ -1,21 +1,13 @@
-"""Which public names (``vibrolab._PUBLIC``) have a numpydoc Parameters and an Examples section.
-
-This is a ratchet, not the finished check of issue 22: it fails when the number of public names
-with both sections DROPS below the committed count in ``api_docstrings_baseline.json`` and prints
-the names still missing them. Raise the count in that file as docstrings are written; once every
-name is documented, replace the ratchet with ``assert not missing``.
-"""
+"""Every public name (``vibrolab._PUBLIC``) has a numpydoc Parameters section (where it takes an
+argument) and an Examples section (issue 22).  The examples themselves run in
+``test_docstring_examples.py``; this file lists the public API and checks the sections."""
 
 from __future__ import annotations
 
 import inspect
-import json
 import re
-from pathlib import Path
 
 import vibrolab
-
-BASELINE = Path(__file__).with_name("api_docstrings_baseline.json")
 
 
 def _has_section(doc: str, title: str) -> bool:
@@ -56,25 +48,13 @@ def test_has_section_recognises_numpydoc_headings():
     assert not _has_section("Parameters: x, y", "Parameters")
 
 
-def counts(status: dict[str, list[str]]) -> dict[str, int]:
-    """Names with both sections, and names with a Parameters (where one is needed) / an Examples."""
-    needing = {n for n in status if _needs_parameters(getattr(vibrolab, n))}
-    return {
-        "documented": sum(1 for m in status.values() if not m),
-        "with_parameters": sum(1 for n in needing if "Parameters" not in status[n]),
-        "with_examples": sum(1 for m in status.values() if "Examples" not in m),
-    }
-
-
-def test_documented_public_names_do_not_drop():
+def test_every_public_name_has_parameters_and_examples():
     status = docstring_status()
-    now = counts(status)
-    baseline = json.loads(BASELINE.read_text())
     missing = {n: m for n, m in status.items() if m}
     report = "\n".join(f"  {n}: no {' and no '.join(m)}" for n, m in missing.items())
-    print(f"\n{now['documented']} of {len(status)} public names have Parameters and Examples "
-          f"({now}); missing:\n{report}")
-    dropped = {k: (now[k], baseline[k]) for k in now if k in baseline and now[k] < baseline[k]}
-    assert not dropped, (
-        f"fewer public names documented than {BASELINE.name} records (now, committed): {dropped}; "
-        f"missing:\n{report}")
+    print(f"\n{len(status) - len(missing)} of {len(status)} public names have Parameters and Examples")
+    assert not missing, f"public names without a numpydoc section:\n{report}"
+
+
+def test_the_check_sees_every_public_name():
+    assert set(docstring_status()) == set(vibrolab._PUBLIC) and len(vibrolab._PUBLIC) >= 90

@@ -26,21 +26,15 @@ def _doctests():
 
 DOCTESTS = _doctests()
 
-# Docstrings whose >>> lines do not run yet (their modules are being rewritten by other branches);
-# strict: once one runs, the XPASS fails and the entry must be removed here.
-KNOWN_BROKEN = {
-    "vibrolab.LinearSolver": "a sketch, not a session: uses `solver` and `f` without defining them",
-}
 
-
-def test_docstring_example_count():
-    print(f"\n{len(DOCTESTS)} public docstrings with examples, "
+def test_every_public_name_has_a_docstring_example():
+    names = {t.name.split(".")[1] for t in DOCTESTS}
+    print(f"\n{len(DOCTESTS)} public docstrings with examples ({len(names)} public names and their methods), "
           f"{sum(len(t.examples) for t in DOCTESTS)} example lines")
+    assert names >= set(vibrolab._PUBLIC), f"no example: {sorted(set(vibrolab._PUBLIC) - names)}"
 
 
-@pytest.mark.parametrize("test", [
-    pytest.param(t, marks=pytest.mark.xfail(reason=KNOWN_BROKEN[t.name], strict=True)) if t.name in KNOWN_BROKEN else t
-    for t in DOCTESTS], ids=[t.name for t in DOCTESTS])
+@pytest.mark.parametrize("test", DOCTESTS, ids=[t.name for t in DOCTESTS])
 def test_docstring_examples(test):
     runner = doctest.DocTestRunner(checker=_Checker(), optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
     out = []
