@@ -4,15 +4,12 @@
   grouped by the ``# section`` comments of ``src/vibrolab/__init__.py``.
 * :func:`prepare_gallery_sources` copies the fast ``examples/*.py`` into a scratch folder with
   a sphinx-gallery title, so the gallery runs them without touching ``examples/`` or ``docs/img``.
-* :data:`KNOWN_DOCSTRING_WARNINGS` lists the docstrings whose reST still warns; their warnings are
-  dropped (each entry says why). The lead empties it as the docstrings are rewritten (issue 22).
 """
 
 from __future__ import annotations
 
 import ast
 import fnmatch
-import logging
 import re
 import shutil
 import tempfile
@@ -162,40 +159,6 @@ def write_api_pages(init_file: Path, out: Path) -> None:
             path.write_text(text, encoding="utf-8")
 
 
-# --- warnings of docstrings that cannot be edited yet ------------------------------------------
-# object (as in the warning's location "docstring of <object>") -> why its warnings are dropped.
-# Empty this as docstrings become valid reST/numpydoc.
-KNOWN_DOCSTRING_WARNINGS: dict[str, str] = {
-    # "|X(Ω)|", "|W(f)|" written for magnitudes read as reST substitutions:
-    "vibrolab.vehicle.comfort.weighting_magnitude": "|W(f)| is read as a reST substitution",
-    "vibrolab.sdof.SDOF.half_power_frequencies": "|X(Ω)| is read as a reST substitution",
-    "vibrolab.SDOF.peak_frequency": "|X(Ω)| is read as a reST substitution",
-    "vibrolab.SDOF.given": "a lone | starts a reST substitution",
-    # on branch arch-cli (public after its merge): "|δ'|" read as a reST substitution
-    "vibrolab.analysis.nonlinear.CoulombFriction": "|δ'| is read as a reST substitution (branch arch-cli)",
-    "vibrolab.analysis.nonlinear.QuadraticDamper": "|δ'| is read as a reST substitution (branch arch-cli)",
-    # Markdown-style backticks / indented lists that are not valid reST:
-    "vibrolab.io.signals.read_signal": "an unmatched `` inline literal",
-    "vibrolab.analysis.time.simulate": "an indented continuation line (not a numpydoc section)",
-}
-
-
-class _KnownDocstringFilter(logging.Filter):
-    def filter(self, record):
-        location = getattr(record, "location", "") or ""
-        if not isinstance(location, str):
-            from sphinx.util.logging import get_node_location
-
-            try:
-                location = str(get_node_location(location) or "")
-            except Exception:  # a (docname, line) tuple
-                location = str(location)
-        text = location + " " + str(record.getMessage())
-        return not any(re.search(rf"docstring of {re.escape(obj)}(:|$|\s)", text) for obj in KNOWN_DOCSTRING_WARNINGS)
-
-
-
-
 def _index_entries(app, docname, source):
     """Fill the placeholders of ``index.rst`` from the files present in ``docs/``.
 
@@ -217,9 +180,6 @@ def _index_entries(app, docname, source):
 
 
 def setup(app):
-    flt = _KnownDocstringFilter()
-    for handler in logging.getLogger("sphinx").handlers:
-        handler.filters.insert(0, flt)  # before the filter that counts (and raises on) warnings
     app.connect("source-read", _index_entries)
     app.connect("env-get-outdated", lambda app, env, added, changed, removed: ["index"])  # re-fill it
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,16 +1,23 @@
-"""The examples of docs/course.md run: every ``$ vibrolab ...`` command and every ``>>>`` block."""
+"""The examples of the docs run: every ``>>>`` block of every ``docs/*.md`` page, and every
+``$ vibrolab ...`` command of docs/course.md (the other guides' console blocks show sessions
+that write files or fail on purpose; they are illustrations, not checks)."""
 
 import pytest
 
 from doc_examples import ROOT, collect, outputs_match, run_console, run_python
 
-DOCS = [ROOT / "docs" / "course.md"]
-EXAMPLES = [ex for path in DOCS if path.exists() for ex in collect(path)]
+CONSOLE_DOCS = [ROOT / "docs" / "course.md"]
+PAGES = sorted((ROOT / "docs").glob("*.md"))
+EXAMPLES = ([ex for path in CONSOLE_DOCS if path.exists() for ex in collect(path) if ex.kind == "console"]
+            + [ex for path in PAGES for ex in collect(path) if ex.kind == "python"])
 
 
 def test_examples_were_found():
     assert len([e for e in EXAMPLES if e.kind == "console"]) >= 10
-    assert len([e for e in EXAMPLES if e.kind == "python"]) >= 10
+    python_pages = {e.path.name for e in EXAMPLES if e.kind == "python"}
+    assert {"course.md", "theory.md", "ride.md"} <= python_pages, python_pages
+    print(f"\n{len(EXAMPLES)} docs examples: {sum(e.kind == 'console' for e in EXAMPLES)} commands, "
+          f"{sum(e.kind == 'python' for e in EXAMPLES)} python sessions on {len(python_pages)} pages")
 
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[e.id for e in EXAMPLES])

@@ -313,7 +313,7 @@ def modal_analysis(system, *, n_modes: int | None = None, method: str = "auto") 
     Undamped modes solve K φ = ω² M φ (Rao, *Mechanical Vibrations*, 6th ed., §6.10); with
     proportional damping ζ_i = φ_iᵀ C φ_i/(2 ω_i) (Chopra, *Dynamics of Structures*, 4th ed.,
     §12.4).  Non-proportional damping gives complex modes from the state-space eigenproblem
-    (Inman, *Engineering Vibration*, 4th ed., §4.9): ω_i = |λ_i|, ζ_i = −Re λ_i/|λ_i|.
+    (Inman, *Engineering Vibration*, 4th ed., §4.9): ω_i = abs(λ_i), ζ_i = −Re(λ_i)/abs(λ_i).
 
     Examples
     --------

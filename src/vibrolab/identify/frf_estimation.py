@@ -164,7 +164,7 @@ class FRFEstimator:
     Notes
     -----
     H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = |G_fx|²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
+    coherence γ² = abs(G_fx)²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
     Ewins, *Modal Testing*, 2nd ed., ch. 3).
 
     Examples
@@ -344,7 +344,7 @@ def estimate_frf(force, response, fs, *, estimator="H1", **options) -> FRFEstima
     Notes
     -----
     H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = |G_fx|²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
+    coherence γ² = abs(G_fx)²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
     Ewins, *Modal Testing*, 2nd ed., ch. 3).
 
     Examples

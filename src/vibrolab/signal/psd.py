@@ -151,7 +151,7 @@ def psd(x, fs=None, *, window="hann", n_per_segment=None, overlap=0.5, scaling="
 
     Notes
     -----
-    G_k = 2 |X_k|²/(fs Σw²) (Welch, IEEE Trans. Audio Electroacoust. 15(2), 1967; Heinzel et
+    G_k = 2 abs(X_k)²/(fs Σw²) (Welch, IEEE Trans. Audio Electroacoust. 15(2), 1967; Heinzel et
     al. 2002, eq. 24); Σ G_k Δf is the mean square of the record (Parseval).
 
     Examples
