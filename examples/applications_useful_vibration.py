@@ -31,3 +31,7 @@ rs = response_spectrum(a, 200.0, np.linspace(0, 4, 161), [0.05])
 j = int(np.argmax(rs.spectral_acceleration_m_s2[0]))
 print(f"shaking table: PGA {rs.peak_ground_acceleration_m_s2:.2f} m/s², 5 %-damped S_a peaks at "
       f"T = {rs.periods_s[j]:.3f} s with {rs.spectral_acceleration_m_s2[0, j]:.2f} m/s²")
+
+# The shaking table's response spectrum as a figure (shown by the documentation gallery;
+# fig.savefig("response_spectrum.png") keeps it).
+fig = rs.plot()

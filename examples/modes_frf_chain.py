@@ -29,3 +29,6 @@ k = np.argmax(frf.magnitude[1, 0])
 print(f"tip receptance peak {frf.magnitude[1, 0, k]:.3e} m/N at {f[k]:.3f} Hz")
 ref = vibrolab.frequency_response(chain, f[::100], inputs="m499", outputs=["m0", "m499", "tip_dashpot"], method="direct")
 print("max relative difference to the dense solve:", f"{np.max(np.abs(frf.values[..., ::100] - ref.values) / np.abs(ref.values)):.1e}")
+
+# The FRFs as a figure (the documentation gallery shows it; fig.savefig("chain_frf.png") keeps it).
+fig = frf.plot()

@@ -35,3 +35,7 @@ for name, r in (("linear", linear), ("lift-off + bilinear damper", nonlinear)):
     tyre_total = -1.9e5 * static + r.outputs["tyre.force"]  # tension positive
     print(f"{name:28s} peak body acceleration {np.max(np.abs(r.acceleration[0])):6.2f} m/s²,"
           f" min tyre load {-np.max(tyre_total):8.1f} N, time with no tyre load {np.sum(tyre_total >= -1e-9) * 1e-3:.3f} s")
+
+# Body acceleration of the nonlinear run as a figure (shown by the documentation gallery;
+# fig.savefig("quarter_car_bump.png") keeps it).
+fig = nonlinear.plot(quantity="acceleration", dofs=["body"])

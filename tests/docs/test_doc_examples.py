@@ -15,7 +15,7 @@ EXAMPLES = ([ex for path in CONSOLE_DOCS if path.exists() for ex in collect(path
 def test_examples_were_found():
     assert len([e for e in EXAMPLES if e.kind == "console"]) >= 10
     python_pages = {e.path.name for e in EXAMPLES if e.kind == "python"}
-    assert {"course.md", "theory.md", "ride.md"} <= python_pages, python_pages
+    assert {"course.md", "theory.md", "ride.md", "sdof.md", "modes_frf.md", "eom.md", "time_response.md"} <= python_pages, python_pages
     print(f"\n{len(EXAMPLES)} docs examples: {sum(e.kind == 'console' for e in EXAMPLES)} commands, "
           f"{sum(e.kind == 'python' for e in EXAMPLES)} python sessions on {len(python_pages)} pages")
 
