@@ -52,10 +52,35 @@ def check_system(system, where: str) -> None:
 # ---------------------------------------------------------------------------------- writing
 # (implemented in model_writer.py; these wrappers keep the public names here)
 def save_model(system_or_spec, path=None) -> str:
-    """Write a System or a spec as a TOML model file (atomically); returns the text.
+    r"""Write a System or a spec as a TOML model file (atomically); return the text.
 
-    With ``path=None`` only the text is returned.  Numbers are written in SI with their unit
-    (``mass = "250 kg"``) so the file reads back to exactly the same model.
+    Parameters
+    ----------
+    system_or_spec : System or dict
+        The model to write.
+    path : str or os.PathLike, optional
+        Destination; with None only the text is returned.  An existing file that vibrolab
+        did not write is not overwritten.
+
+    Returns
+    -------
+    str
+        The TOML text.  Numbers are written in SI with their unit (``mass = "250 kg"``), so
+        the file reads back to exactly the same model.
+
+    Raises
+    ------
+    ModelError
+        Something that is neither a System nor a spec dict.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> text = vl.save_model(vl.load_model("quarter-car-2dof"))
+    >>> print(text.splitlines()[0])
+    schema_version = 1
+    >>> '[dofs.body]\nmass = "250 kg"' in text
+    True
     """
     from .model_writer import save_model as _save
 

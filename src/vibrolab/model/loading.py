@@ -67,9 +67,38 @@ def resolve_spec(ref, **overrides) -> tuple[dict, str, dict]:
 def load_model(path_or_library_name, **overrides):
     """Load a System from a TOML model file, a library model name, or a spec dict.
 
-    ``overrides`` change named parameters before the model is built (values are SI numbers
-    or strings with units): ``load_model("quarter-car-2dof", **{"body.mass": "300 kg"})``.
-    An unknown key is an error listing the valid ones.
+    Parameters
+    ----------
+    path_or_library_name : str, os.PathLike or dict
+        A model file (``schema_version = 1``, see ``docs/model_files.md``), the name of a
+        library model (``vibrolab models list``), or a spec dict of the same structure.
+    **overrides : float or str
+        Named parameters changed before the model is built, keyed by
+        :attr:`System.parameters` names (``"body.mass"``, ``"tyre.stiffness"``) or, for
+        library models, the factory's own parameters; values are SI numbers or strings with
+        units (``"300 kg"``).
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    ModelError
+        A file or name that is neither, an inconsistent model, or an unknown override key
+        (the message lists the valid ones).
+    UnitError
+        A value with a wrong unit.
+
+    Examples
+    --------
+    >>> import vibrolab as vl
+    >>> s = vl.load_model("quarter-car-2dof")
+    >>> s.dofs, s.bases, s.parameters["tyre.stiffness"]
+    (('body', 'wheel'), ('road',), 160000.0)
+    >>> heavy = vl.load_model("quarter-car-2dof", **{"body.mass": "300 kg"})
+    >>> heavy.mass_matrix.diagonal().tolist()
+    [300.0, 40.0]
     """
     spec, where, rest = resolve_spec(path_or_library_name, **overrides)
     if rest:
