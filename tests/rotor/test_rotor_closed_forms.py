@@ -193,6 +193,6 @@ def test_stability_screen_threshold_is_c_omega_n():
     rotor = Rotor([ShaftElement(0.1, 0.15, E=2.11e13, G=8.12e12, rho=1e-3)] * 2, [Disk(1, m, 0.0, 0.0)],
                   [Bearing(0, kxx=k / 2, cxx=c / 2), Bearing(2, kxx=k / 2, cxx=c / 2)])
     screen = stability_screen(rotor, 0.0, node=1, max_cross_coupling=2 * c * math.sqrt(k / m), points=41)
-    assert screen.threshold == pytest.approx(c * math.sqrt(k / m), rel=2e-3)  # linear interpolation of δ(Q)
+    assert screen.threshold == pytest.approx(c * math.sqrt(k / m), rel=2e-5)  # refined root; shaft flexibility 6e-6
     assert screen.logarithmic_decrements[0] == pytest.approx(2 * math.pi * c / (2 * math.sqrt(k * m)) /
                                                              math.sqrt(1 - (c / (2 * math.sqrt(k * m))) ** 2), rel=1e-4)

@@ -19,7 +19,10 @@ DEFAULT_MODEL = "quarter-car-2dof"
                    "[default: from the --out suffix, else html].")
 @click.option("--open", "open_", is_flag=True, help="Open the report in the default browser when done.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar.")
-def report(model, set_items, out, fmt, open_, quiet):
+@click.option("--operating", default=None, help='Rotors: operating range MIN:MAX continuous speed, e.g. "3000:3600 rpm" '
+                                               "[default: the rotor file's [operating] table].")
+@click.option("--speed", "speed_range", default=None, help='Rotors: speed range of the diagrams, e.g. "0:12000 rpm".')
+def report(model, set_items, out, fmt, open_, quiet, operating, speed_range):
     """Analyse MODEL (a model file or a library name; default: the 2-dof quarter car) and
     write one report: schematic, parameters, M/C/K, equations of motion, modes (with an
     animation), frequency response, time response and a plain-language summary."""
@@ -33,9 +36,16 @@ def report(model, set_items, out, fmt, open_, quiet):
         raise click.BadParameter(f"--out {out} does not match --format {fmt}", param_hint="--out")
     if out and not Path(out).resolve().parent.is_dir():
         raise click.BadParameter(f"folder {Path(out).parent} does not exist", param_hint="--out")
-    system = load_model_from_cli(model, set_items)
     out = Path(out or ("report.html" if fmt == "html" else "report.md"))
-    rep = build_report(system, progress=not quiet)
+    from ..io.rotor_file import is_rotor_ref
+
+    if is_rotor_ref(model):  # a rotor file or a library rotor: the rotor report
+        from ._rotor_report import rotor_report
+
+        rep = rotor_report(model, set_items, operating, speed_range)
+    else:
+        system = load_model_from_cli(model, set_items)
+        rep = build_report(system, progress=not quiet)
     path = rep.write_html(out) if fmt == "html" else rep.write_markdown(out)
     click.echo(f"wrote {path} ({path.stat().st_size / 1024:.0f} KiB)")
     if open_:

@@ -113,22 +113,15 @@ def campbell_cmd(r, speed, points, n_modes, orders, as_json, plot_path):
 @_json
 @click.pass_obj
 def critical_speeds_cmd(r, speed, operating, unbalance_node, as_json):
-    """Critical speeds (1× crossings), amplification factors and the API 684 separation margins."""
-    import numpy as np
-
-    from ..rotor.campbell import campbell
-    from ..rotor.unbalance import separation_margins, unbalance_response
+    """Critical speeds (1× crossings), amplification factors and the API 684 separation margins
+    (against --operating, or the rotor file's [operating] table)."""
+    from ..rotor.assessment import critical_speed_check
 
     lo, hi = _speed_range(speed)
-    cd = campbell(r, np.linspace(lo, hi, 161), n_modes=8, orders=(1,))
-    node = unbalance_node
-    if node is None:
-        node = max(r.disks, key=lambda d: d.mass).node if r.disks else r.n_nodes // 2
-    resp = unbalance_response(r, [(node, 1e-4, 0.0)], np.linspace(max(lo, 1e-3 * hi), hi, 1500), probe=node)
-    margins = ()
-    if operating:
-        o_lo, o_hi = _speed_range(operating, "--operating")
-        margins = separation_margins(resp.peaks, o_lo, o_hi)
+    ops = _speed_range(operating, "--operating") if operating else r.operating_speeds
+    cd, resp, margins = critical_speed_check(r, lo, hi, operating=ops, unbalance_node=unbalance_node)
+    if margins:
+        o_lo, o_hi = ops
     if as_json:
         emit_json({"critical_speeds": [c.to_dict() for c in cd.critical_speeds],
                    "unbalance_peaks": [p.to_dict() for p in resp.peaks], "unbalance_node": resp.probe,

@@ -22,3 +22,21 @@ def load_rotor(path_or_name):
 
     spec = read_spec(path)
     return rotor_from_spec(spec, where=path.name)
+
+
+def is_rotor_ref(ref) -> bool:
+    """True for a library rotor name or a TOML file that describes a rotor (``[[shaft]]`` sections)."""
+    from ..rotor.library import rotor_names
+
+    if isinstance(ref, str) and ref in rotor_names():
+        return True
+    path = Path(str(ref))
+    if path.suffix.lower() != ".toml" or not path.is_file():
+        return False
+    from .model_file import read_spec
+
+    try:
+        spec = read_spec(path)
+    except ModelError:
+        return False  # not readable TOML: the model loader gives the error
+    return isinstance(spec.get("shaft"), list)

@@ -11,6 +11,7 @@ Hermitian pencil for symmetric K — Friswell et al. 2010, §7.4; Childs 1993, c
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -233,7 +234,7 @@ def critical_speed_map(rotor: Rotor, stiffness, *, n_modes: int = 4) -> Critical
     rows = []
     for kb in k:
         bearings = tuple(Bearing(b.node, kxx=kb, kyy=kb, name=b.name) for b in rotor.bearings)
-        r = Rotor(rotor.shaft, rotor.disks, bearings, name=rotor.name)
+        r = dataclasses.replace(rotor, bearings=bearings)
         c = synchronous_critical_speeds(r, n_modes=n_modes)
         rows.append(np.concatenate([c, np.full(n_modes - c.size, np.nan)]))
     return CriticalSpeedMap(k, np.array(rows))

@@ -126,6 +126,8 @@ class Rotor:
     disks: tuple = ()
     bearings: tuple = ()
     name: str = "rotor"
+    #: (minimum, maximum continuous speed) in rad/s, where the rotor file gives them (API 684 margins)
+    operating_speeds: tuple | None = None
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
@@ -134,6 +136,15 @@ class Rotor:
         object.__setattr__(self, "bearings", tuple(self.bearings))
         if not self.shaft:
             raise ModelError(f"{self.name}: a rotor needs at least one shaft element")
+        if self.operating_speeds is not None:
+            ops = tuple(self.operating_speeds)
+            if len(ops) != 2:
+                raise ModelError(f"{self.name}: operating speeds must be (minimum, maximum), got {ops!r}")
+            lo = require_positive(ops[0], "minimum continuous speed", "rad/s", allow_zero=True, where=self.name)
+            hi = require_positive(ops[1], "maximum continuous speed", "rad/s", where=self.name)
+            if hi < lo:
+                raise ModelError(f"{self.name}: maximum continuous speed {hi:g} rad/s is below the minimum {lo:g} rad/s")
+            object.__setattr__(self, "operating_speeds", (lo, hi))
         starts = [i if e.node is None else e.node for i, e in enumerate(self.shaft)]
         if any(isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0 for n in starts):
             raise ModelError(f"{self.name}: shaft element nodes must be non-negative integers")

@@ -10,6 +10,8 @@
     [[bearings]]                   # constant, or tables over `speeds`
     node = 0; kxx = "50 MN/m"; kyy = "40 MN/m"; cxx = "2 kN*s/m"
     speeds = ["1000 rpm", "5000 rpm"]   # with kxx = ["40 MN/m", "60 MN/m"] etc.
+    [operating]                    # optional: minimum and maximum continuous speed (API 684 margins)
+    minimum = "9000 rpm"; maximum = "12000 rpm"
 
 Errors name the table and field (``rotor.toml: bearings[2]: kxx …``), counted from 1.
 """
@@ -57,7 +59,8 @@ def _node(table, where, n_nodes):
 
 def rotor_from_spec(spec: dict, *, where: str = "rotor") -> Rotor:
     """Build a :class:`Rotor` from a spec (see the module docstring)."""
-    _check(spec, {"name", "description", "material", "shaft", "disks", "bearings", "schema_version", "source"}, where)
+    _check(spec, {"name", "description", "material", "shaft", "disks", "bearings", "schema_version", "source",
+                  "operating"}, where)
     mat = spec.get("material", {})
     _check(mat, set(_MATERIAL), f"{where}: material")
     defaults = {k: _q(mat, k, dim, f"{where}: material", dflt) for k, (dim, dflt) in _MATERIAL.items()}
@@ -112,4 +115,14 @@ def rotor_from_spec(spec: dict, *, where: str = "rotor") -> Rotor:
         if "kxx" not in coeffs:
             raise ModelError(f"{w}: missing 'kxx'")
         bearings.append(Bearing(node, speeds=speeds, name=str(b.get("name", f"bearing {i}")), **coeffs))
-    return Rotor(shaft, disks, bearings, name=str(spec.get("name", "rotor")))
+    return Rotor(shaft, disks, bearings, name=str(spec.get("name", "rotor")), operating_speeds=_operating(spec, where))
+
+
+def _operating(spec, where):
+    """(minimum, maximum continuous speed) rad/s from the optional ``[operating]`` table."""
+    if "operating" not in spec:
+        return None
+    w = f"{where}: operating"
+    table = spec["operating"]
+    _check(table, {"minimum", "maximum"}, w)
+    return (_q(table, "minimum", "angular_frequency", w), _q(table, "maximum", "angular_frequency", w))

@@ -12,6 +12,7 @@ the stability threshold.  For a Jeffcott rotor with damping c the threshold is Q
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,19 +87,41 @@ def stability_screen(rotor: Rotor, speed: float, *, node=None, max_cross_couplin
             if rotor.bearings else 1e6
     if not (max_cross_coupling > 0):
         raise ModelError(f"{rotor.name}: maximum cross-coupling must be positive, got {max_cross_coupling!r}")
-    Q = np.linspace(0.0, max_cross_coupling, points)
-    deltas = []
-    for q in Q:
+    def delta(q):
         extra = Bearing(node, kxx=0.0, kyy=0.0, kxy=q, kyx=-q, name="applied cross-coupling")
-        r = Rotor(rotor.shaft, rotor.disks, rotor.bearings + (extra,), name=rotor.name)
-        deltas.append(_first_forward_log_dec(r, speed))
-    deltas = np.array(deltas)
+        return _first_forward_log_dec(dataclasses.replace(rotor, bearings=rotor.bearings + (extra,)), speed)
+
+    Q = np.linspace(0.0, max_cross_coupling, points)
+    deltas = np.array([delta(q) for q in Q])
     threshold = None
     sign = np.flatnonzero((deltas[:-1] > 0) & (deltas[1:] <= 0))
     if sign.size:
         i = sign[0]
-        threshold = float(Q[i] + deltas[i] * (Q[i + 1] - Q[i]) / (deltas[i] - deltas[i + 1]))
+        threshold = _refine_threshold(delta, Q[i], Q[i + 1], deltas[i], deltas[i + 1])
     passes = None
     if anticipated is not None:
         passes = bool(np.interp(anticipated, Q, deltas) >= criterion)
     return StabilityScreen(float(speed), node, Q, deltas, threshold, criterion, anticipated, passes)
+
+
+def _refine_threshold(delta, q0, q1, d0, d1, iterations: int = 12) -> float:
+    """δ(Q) = 0 inside [q0, q1] (δ(q0) > 0 ≥ δ(q1)) by the Illinois method (regula falsi that
+    halves the retained end's value when one end repeats); stops at 1e-6 of the bracket."""
+    side = 0
+    q = q0
+    for _ in range(iterations):
+        q = q0 - d0 * (q1 - q0) / (d1 - d0)
+        d = delta(q)
+        if d == 0 or abs(q1 - q0) <= 1e-6 * max(abs(q1), 1.0):
+            break
+        if d > 0:
+            q0, d0 = q, d
+            if side == -1:
+                d1 /= 2
+            side = -1
+        else:
+            q1, d1 = q, d
+            if side == 1:
+                d0 /= 2
+            side = 1
+    return float(q)
