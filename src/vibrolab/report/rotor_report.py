@@ -65,6 +65,11 @@ def _rotor_section(rep, a):
                      f"{c[0, 0]:.4g}", f"{c[1, 1]:.4g}", "speed table" if b.speed_dependent else "constant"])
     s.table(["bearing / seal", "node", "kxx [N/m]", "kyy [N/m]", "kxy [N/m]", "kyx [N/m]", "cxx [N·s/m]", "cyy [N·s/m]",
              "coefficients"], rows, caption="Coefficients at the maximum continuous speed (mid-range without one).")
+    peds = [(b, b.pedestal) for b in r.bearings if b.pedestal is not None]
+    if peds:
+        s.table(["pedestal under", "mass [kg]", "kxx [N/m]", "kyy [N/m]", "cxx [N·s/m]", "cyy [N·s/m]"],
+                [[b.name or f"node {b.node}", f"{p.mass:.5g}", f"{p.kxx:.4g}", f"{p.kyy:.4g}", f"{p.cxx:.4g}", f"{p.cyy:.4g}"]
+                 for b, p in peds], caption="Pedestals: support masses between the bearings and ground.")
 
 
 def _campbell_section(rep, a):

@@ -10,7 +10,8 @@ Light to import (numpy and scipy only; nothing is compiled at start).  The names
 from importlib import import_module
 
 _NAMES = {
-    "Rotor": "model", "ShaftElement": "model", "Disk": "model", "Bearing": "model",
+    "Rotor": "model", "ShaftElement": "model", "Disk": "model", "Bearing": "model", "Pedestal": "model",
+    "assess_rotor": "assessment", "RotorAssessment": "assessment",
     "JeffcottRotor": "jeffcott", "rotor_modes": "modes", "RotorModes": "modes",
     "campbell": "campbell", "CampbellDiagram": "campbell", "critical_speed_map": "campbell",
     "synchronous_critical_speeds": "campbell", "unbalance_response": "unbalance",

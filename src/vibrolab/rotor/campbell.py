@@ -212,17 +212,18 @@ class CriticalSpeedMap:
 def synchronous_critical_speeds(rotor: Rotor, *, n_modes: int = 4) -> np.ndarray:
     """Forward synchronous critical speeds (rad/s) of the undamped rotor: K φ = ω²(M − iG) φ."""
     M, _, K = rotor.matrices(0.0)
-    return forward_synchronous_roots(M, rotor.gyroscopic_matrix, K, n_modes=n_modes)
+    return forward_synchronous_roots(M, rotor.gyroscopic_matrix, K, n_modes=n_modes, n_shaft=rotor.n_shaft_dof)
 
 
-def forward_synchronous_roots(M, G, K, *, n_modes: int = 4) -> np.ndarray:
-    """Real positive ω with K φ = ω²(M − iG) φ (G per unit speed), the lowest ``n_modes``."""
+def forward_synchronous_roots(M, G, K, *, n_modes: int = 4, n_shaft: int | None = None) -> np.ndarray:
+    """Real positive ω with K φ = ω²(M − iG) φ (G per unit speed), the lowest ``n_modes``
+    (whirl judged on the first ``n_shaft`` rows, the nodes; pedestal dofs follow them)."""
     from .modes import whirl_direction
 
     w2, V = scipy.linalg.eig(0.5 * (K + K.T), M - 1j * G)
     keep = np.isfinite(w2) & (np.abs(w2.imag) <= 1e-8 * np.abs(w2)) & (w2.real > 0)
     # the pencil also holds the backward synchronous roots (ω = −Ω): keep forward and planar ones
-    keep &= np.array([whirl_direction(V[:, j]) != "backward" for j in range(V.shape[1])])
+    keep &= np.array([whirl_direction(V[:n_shaft, j]) != "backward" for j in range(V.shape[1])])
     return np.sqrt(np.sort(w2.real[keep])[:n_modes])
 
 
@@ -233,7 +234,7 @@ def critical_speed_map(rotor: Rotor, stiffness, *, n_modes: int = 4) -> Critical
         raise ModelError(f"{rotor.name}: bearing stiffnesses must be positive numbers")
     rows = []
     for kb in k:
-        bearings = tuple(Bearing(b.node, kxx=kb, kyy=kb, name=b.name) for b in rotor.bearings)
+        bearings = tuple(Bearing(b.node, kxx=kb, kyy=kb, name=b.name, pedestal=b.pedestal) for b in rotor.bearings)
         r = dataclasses.replace(rotor, bearings=bearings)
         c = synchronous_critical_speeds(r, n_modes=n_modes)
         rows.append(np.concatenate([c, np.full(n_modes - c.size, np.nan)]))

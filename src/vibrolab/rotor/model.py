@@ -61,6 +61,37 @@ class Disk:
 
 
 @dataclass(frozen=True)
+class Pedestal:
+    """A support mass between a bearing and ground: mass (kg), its stiffness (N/m) and damping
+    (N·s/m) to ground in x and y (``kyy``/``cyy`` default to the x values).
+
+    The bearing then acts between the journal and the pedestal, −k·(q_journal − q_pedestal), and
+    the pedestal carries two more degrees of freedom (x, y) placed after the rotor's nodes
+    (Friswell et al. 2010, §5.6 "foundations"; Vance, *Rotordynamics of Turbomachinery*, 1988, §3).
+    """
+
+    mass: float
+    kxx: float
+    kyy: float | None = None
+    cxx: float = 0.0
+    cyy: float | None = None
+
+    def __post_init__(self):
+        where = "pedestal"
+        object.__setattr__(self, "mass", require_positive(self.mass, "mass", "kg", where=where))
+        for c in ("kxx", "kyy", "cxx", "cyy"):
+            v = getattr(self, c)
+            if v is None:
+                v = getattr(self, c[0] + "xx")
+            unit = "N/m" if c[0] == "k" else "N*s/m"
+            object.__setattr__(self, c, require_positive(v, c, unit, allow_zero=True, where=where))
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, K, C) 2×2 on the pedestal's (x, y): diag(m, m), diag(kxx, kyy), diag(cxx, cyy)."""
+        return (np.diag([self.mass, self.mass]), np.diag([self.kxx, self.kyy]), np.diag([self.cxx, self.cyy]))
+
+
+@dataclass(frozen=True)
 class Bearing:
     """Linear bearing or seal at ``node``: 2×2 stiffness (N/m) and damping (N·s/m) on (x, y).
 
@@ -79,6 +110,7 @@ class Bearing:
     cyx: object = 0.0
     speeds: object = None
     name: str = ""
+    pedestal: Pedestal | None = None
     _table: dict = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
@@ -101,6 +133,8 @@ class Bearing:
             raise ModelError(f"{where}: speeds must be strictly ascending")
         object.__setattr__(self, "_table", table)
         object.__setattr__(self, "speeds", speeds)
+        if self.pedestal is not None and not isinstance(self.pedestal, Pedestal):
+            raise ModelError(f"{where}: pedestal must be a Pedestal, got {type(self.pedestal).__name__}")
 
     def coefficients(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
         """(K 2×2, C 2×2) at ``speed`` (rad/s)."""
@@ -166,8 +200,28 @@ class Rotor:
         return max(self._cache["starts"]) + 2
 
     @property
-    def n_dof(self) -> int:
+    def n_shaft_dof(self) -> int:
+        """The rotor's own dofs, 4 per node; pedestal dofs (x, y each) follow them."""
         return 4 * self.n_nodes
+
+    @property
+    def n_dof(self) -> int:
+        return 4 * self.n_nodes + 2 * len(self.pedestal_dofs)
+
+    @property
+    def pedestal_dofs(self) -> dict:
+        """{index of the bearing in ``bearings``: its pedestal's first dof (x; y is the next)}."""
+        if "pedestals" not in self._cache:
+            first = 4 * self.n_nodes
+            ped = [j for j, b in enumerate(self.bearings) if b.pedestal is not None]
+            self._cache["pedestals"] = {j: first + 2 * i for i, j in enumerate(ped)}
+        return self._cache["pedestals"]
+
+    def bearing_rows(self, j: int) -> tuple[list, list | None]:
+        """(journal x/y dofs, pedestal x/y dofs or None) of bearing ``j``."""
+        b = self.bearings[j]
+        p = self.pedestal_dofs.get(j)
+        return [4 * b.node, 4 * b.node + 1], (None if p is None else [p, p + 1])
 
     @property
     def nodes_z(self) -> np.ndarray:
@@ -179,7 +233,8 @@ class Rotor:
 
     @property
     def dofs(self) -> tuple:
-        return tuple(f"n{i}.{d}" for i in range(self.n_nodes) for d in NODE_DOFS)
+        return tuple(f"n{i}.{d}" for i in range(self.n_nodes) for d in NODE_DOFS) + \
+            tuple(f"pedestal{self.bearings[j].node}.{d}" for j in self.pedestal_dofs for d in ("x", "y"))
 
     # ------------------------------------------------------------------ matrices
     def _base(self):
@@ -203,6 +258,12 @@ class Rotor:
                 sl = slice(4 * d.node, 4 * d.node + 4)
                 M[sl, sl] += Md
                 G[sl, sl] += Gd
+            for j, p in self.pedestal_dofs.items():  # pedestal mass and its support to ground
+                Mp, Kp, Cp = self.bearings[j].pedestal.matrices()
+                sl = slice(p, p + 2)
+                M[sl, sl] += Mp
+                K[sl, sl] += Kp
+                C[sl, sl] += Cp
             self._cache["base"] = (M, K, G, C)
         return self._cache["base"]
 
@@ -219,11 +280,16 @@ class Rotor:
         """(K_b, C_b) n_dof×n_dof of every bearing and seal at ``speed`` (rad/s)."""
         n = self.n_dof
         Kb, Cb = np.zeros((n, n)), np.zeros((n, n))
-        for b in self.bearings:
+        for j, b in enumerate(self.bearings):
             k, c = b.coefficients(speed)
-            ix = np.ix_([4 * b.node, 4 * b.node + 1], [4 * b.node, 4 * b.node + 1])
+            journal, pedestal = self.bearing_rows(j)
+            ix = np.ix_(journal, journal)
             Kb[ix] += k
             Cb[ix] += c
+            if pedestal is not None:  # the bearing acts on q_journal − q_pedestal
+                for rows, cols, sign in ((pedestal, pedestal, 1), (journal, pedestal, -1), (pedestal, journal, -1)):
+                    Kb[np.ix_(rows, cols)] += sign * k
+                    Cb[np.ix_(rows, cols)] += sign * c
         return Kb, Cb
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

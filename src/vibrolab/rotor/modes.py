@@ -31,23 +31,28 @@ BASIS_PER_MODE, MIN_BASIS = 2, 12
 WHIRL_TOLERANCE = 0.05
 
 
-def _rotate_quarter(V: np.ndarray) -> np.ndarray:
-    """Turn every node's (x, y) and (sx, sy) by +90° about the spin axis: (a, b) → (−b, a)."""
+def _rotate_quarter(V: np.ndarray, n_shaft: int | None = None) -> np.ndarray:
+    """Turn every node's (x, y) and (sx, sy) by +90° about the spin axis: (a, b) → (−b, a); the
+    pedestal (x, y) pairs after the first ``n_shaft`` rows turn the same way."""
+    n = V.shape[0] if n_shaft is None else n_shaft
     R = np.empty_like(V)
-    R[0::4], R[1::4], R[2::4], R[3::4] = -V[1::4], V[0::4], -V[3::4], V[2::4]
+    S, T = V[:n], R[:n]
+    T[0::4], T[1::4], T[2::4], T[3::4] = -S[1::4], S[0::4], -S[3::4], S[2::4]
+    R[n::2], R[n + 1::2] = -V[n + 1::2], V[n::2]
     return R
 
 
-def circularise(eigenvalues: np.ndarray, shapes: np.ndarray, tolerance: float = 1e-5) -> np.ndarray:
+def circularise(eigenvalues: np.ndarray, shapes: np.ndarray, tolerance: float = 1e-5, n_shaft: int | None = None) -> np.ndarray:
     """Within each pair of repeated eigenvalues (an isotropic rotor's x/y pair), choose the
     combinations that are forward and backward circles: eigenvectors of the quarter turn
-    (+i forward, −i backward).  Other shapes are returned unchanged."""
+    (+i forward, −i backward).  Other shapes are returned unchanged.  ``n_shaft``: the rows that
+    are nodes (4 dofs each); pedestal (x, y) pairs follow."""
     V = shapes.copy()
     j = 0
     while j < len(eigenvalues) - 1:
         if abs(eigenvalues[j + 1] - eigenvalues[j]) <= tolerance * abs(eigenvalues[j]):
             B = V[:, j:j + 2]
-            T, *_ = np.linalg.lstsq(B, _rotate_quarter(B), rcond=None)  # R B ≈ B T
+            T, *_ = np.linalg.lstsq(B, _rotate_quarter(B, n_shaft), rcond=None)  # R B ≈ B T
             w, S = np.linalg.eig(T)
             order = np.argsort(-w.imag)  # +i (forward) first
             C = B @ S[:, order]
@@ -166,7 +171,7 @@ class ReducedBasis:
             blocks.append(phi)
         # attachment (residual) vectors: the static shapes under unit forces at every bearing and
         # seal dof, where damping and cross-coupling act (Craig & Kurdila 2006, §16.3)
-        dofs = sorted({4 * b.node + i for b in rotor.bearings for i in (0, 1)})
+        dofs = sorted({d for j in range(len(rotor.bearings)) for rows in rotor.bearing_rows(j) if rows for d in rows})
         if dofs and np.linalg.matrix_rank(Ks) == n:
             F = np.zeros((n, len(dofs)))
             F[dofs, np.arange(len(dofs))] = 1.0
@@ -183,7 +188,11 @@ class ReducedBasis:
         P = self.phi
         _, Ks, G, Cs = self.rotor._base()
         self._M, self._K, self._G, self._C = (P.T @ A @ P for A in (self.rotor.mass_matrix, Ks, G, Cs))
-        self._rows = [(b, P[[4 * b.node, 4 * b.node + 1]]) for b in self.rotor.bearings]
+        # each bearing through the relative motion of its two sides: journal − pedestal (or ground)
+        self._rows = []
+        for j, b in enumerate(self.rotor.bearings):
+            journal, pedestal = self.rotor.bearing_rows(j)
+            self._rows.append((b, P[journal] if pedestal is None else P[journal] - P[pedestal]))
 
     def project(self, speed: float):
         """(Pᵀ M P, Pᵀ (C + ΩG) P, Pᵀ K P) at ``speed``: the shaft parts are projected once,
@@ -217,7 +226,8 @@ def rotor_modes(rotor, speed: float, *, n_modes: int = 6, method: str = "auto", 
         modes = complex_modes(*basis.project(speed))
         shapes = basis.phi @ modes.right
     lam = modes.eigenvalues[:n_modes + 1]
-    shapes = circularise(lam, shapes[:, :n_modes + 1])[:, :n_modes]
+    ns = rotor.n_shaft_dof
+    shapes = circularise(lam, shapes[:, :n_modes + 1], n_shaft=ns)[:, :n_modes]
     lam = lam[:n_modes]
-    whirl = tuple(whirl_direction(shapes[:, j]) for j in range(shapes.shape[1]))
+    whirl = tuple(whirl_direction(shapes[:ns, j]) for j in range(shapes.shape[1]))
     return RotorModes(float(speed), lam, shapes, whirl, rotor.dofs, modes.stable, method)

@@ -9,6 +9,8 @@
     node = 7; mass = "15 kg"; polar_inertia = "0.45 kg*m^2"; diametral_inertia = "0.23 kg*m^2"
     [[bearings]]                   # constant, or tables over `speeds`
     node = 0; kxx = "50 MN/m"; kyy = "40 MN/m"; cxx = "2 kN*s/m"
+    [bearings.pedestal]            # optional: a support mass between this bearing and ground
+    mass = "50 kg"; kxx = "200 MN/m"; kyy = "150 MN/m"; cxx = "5 kN*s/m"
     speeds = ["1000 rpm", "5000 rpm"]   # with kxx = ["40 MN/m", "60 MN/m"] etc.
     [operating]                    # optional: minimum and maximum continuous speed (API 684 margins)
     minimum = "9000 rpm"; maximum = "12000 rpm"
@@ -20,8 +22,9 @@ from __future__ import annotations
 
 from ..exceptions import ModelError
 from ..units import parse_quantity
+from ..validation import require_positive
 from .elements import disk_from_geometry
-from .model import Bearing, Disk, Rotor, ShaftElement
+from .model import Bearing, Disk, Pedestal, Rotor, ShaftElement
 
 _MATERIAL = {"E": ("pressure", 211e9), "G": ("pressure", 81.2e9), "rho": ("density", 7810.0)}
 _SHAFT = {"length", "outer_diameter", "inner_diameter", "elements", "E", "G", "rho", "alpha", "beta", "shear",
@@ -29,7 +32,8 @@ _SHAFT = {"length", "outer_diameter", "inner_diameter", "elements", "E", "G", "r
 _DISK = {"node", "mass", "polar_inertia", "diametral_inertia", "width", "outer_diameter", "inner_diameter", "rho", "name"}
 _COEFF_DIM = {"kxx": "stiffness", "kxy": "stiffness", "kyx": "stiffness", "kyy": "stiffness",
               "cxx": "damping", "cxy": "damping", "cyx": "damping", "cyy": "damping"}
-_BEARING = set(_COEFF_DIM) | {"node", "speeds", "name", "kind"}
+_BEARING = set(_COEFF_DIM) | {"node", "speeds", "name", "kind", "pedestal"}
+_PEDESTAL = {"mass": "mass", "kxx": "stiffness", "kyy": "stiffness", "cxx": "damping", "cyy": "damping"}
 
 
 def _check(table, allowed, where):
@@ -114,7 +118,8 @@ def rotor_from_spec(spec: dict, *, where: str = "rotor") -> Rotor:
                          else parse_quantity(v, dim, name=c, where=w))
         if "kxx" not in coeffs:
             raise ModelError(f"{w}: missing 'kxx'")
-        bearings.append(Bearing(node, speeds=speeds, name=str(b.get("name", f"bearing {i}")), **coeffs))
+        pedestal = _pedestal(b["pedestal"], f"{w}: pedestal") if "pedestal" in b else None
+        bearings.append(Bearing(node, speeds=speeds, name=str(b.get("name", f"bearing {i}")), pedestal=pedestal, **coeffs))
     return Rotor(shaft, disks, bearings, name=str(spec.get("name", "rotor")), operating_speeds=_operating(spec, where))
 
 
@@ -126,3 +131,14 @@ def _operating(spec, where):
     table = spec["operating"]
     _check(table, {"minimum", "maximum"}, w)
     return (_q(table, "minimum", "angular_frequency", w), _q(table, "maximum", "angular_frequency", w))
+
+
+def _pedestal(table, where) -> Pedestal:
+    """A bearing's ``[bearings.pedestal]`` sub-table: mass, kxx (kyy), cxx (cyy) to ground."""
+    _check(table, set(_PEDESTAL), where)
+    values = {k: _q(table, k, dim, where) for k, dim in _PEDESTAL.items() if k in table or k in ("mass", "kxx")}
+    require_positive(values["mass"], "mass", "kg", where=where, error=ModelError)
+    for k, v in values.items():
+        require_positive(v, k, "kg" if k == "mass" else ("N/m" if k[0] == "k" else "N*s/m"), allow_zero=True, where=where,
+                         error=ModelError)
+    return Pedestal(**values)

@@ -152,6 +152,8 @@ def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceRe
                       require_number(phase, "unbalance phase", "rad")))
     if not items:
         raise ModelError(f"{rotor.name}: give at least one unbalance (node, magnitude, phase)")
+    if rotor.pedestal_dofs:  # pedestal dofs sit after the nodes, outside the band: dense solves
+        return _dense_response(rotor, items, speeds, probe)
     M = rotor.mass_matrix
     _, Ks, G, Cs = rotor._base()
     u = max(_bandwidth(M), _bandwidth(Ks), _bandwidth(G), _bandwidth(Cs), 1)
@@ -167,11 +169,26 @@ def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceRe
             for r in range(2):
                 for c in range(2):
                     ab[u + (p + r) - (p + c), p + c] += z[r, c]
-        f = np.zeros(n, complex)
-        for node, mag, phase in items:
-            f[4 * node] += mag * s * s * np.exp(1j * phase)
-            f[4 * node + 1] += -1j * mag * s * s * np.exp(1j * phase)
-        q = scipy.linalg.solve_banded((u, u), ab, f, check_finite=False)
+        q = scipy.linalg.solve_banded((u, u), ab, _force(n, items, s), check_finite=False)
+        X[i], Y[i] = q[4 * probe], q[4 * probe + 1]
+    return UnbalanceResponse(speeds, probe, X, Y, tuple(items), rotor.name)
+
+
+def _force(n: int, items, speed: float) -> np.ndarray:
+    """The unbalance phasors U Ω² e^{iφ}·(1, −i) on the (x, y) of each unbalance node."""
+    f = np.zeros(n, complex)
+    for node, mag, phase in items:
+        f[4 * node] += mag * speed * speed * np.exp(1j * phase)
+        f[4 * node + 1] += -1j * mag * speed * speed * np.exp(1j * phase)
+    return f
+
+
+def _dense_response(rotor: Rotor, items, speeds, probe) -> UnbalanceResponse:
+    """[K(Ω) − Ω² M + iΩ(C(Ω) + ΩG)] Q = F(Ω) by one dense LU per speed (rotors with pedestals)."""
+    X, Y = np.empty(speeds.size, complex), np.empty(speeds.size, complex)
+    for i, s in enumerate(speeds):
+        M, C, K = rotor.matrices(s)  # C already holds Ω G
+        q = scipy.linalg.solve(K - s * s * M + 1j * s * C, _force(rotor.n_dof, items, s), check_finite=False)
         X[i], Y[i] = q[4 * probe], q[4 * probe + 1]
     return UnbalanceResponse(speeds, probe, X, Y, tuple(items), rotor.name)
 
