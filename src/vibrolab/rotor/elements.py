@@ -143,3 +143,25 @@ def disk_from_geometry(width, outer_diameter, inner_diameter, rho):
     Ip = m * (outer_diameter**2 + inner_diameter**2) / 8
     Id = Ip / 2 + m * width**2 / 12
     return m, Ip, Id
+
+
+def rotating_damping_matrices(K: np.ndarray, loss_time: float) -> tuple[np.ndarray, np.ndarray]:
+    """(C_i, K_c) 8×8 of a shaft element's internal (rotating) viscous damping C_r = η K_e.
+
+    Material damping acts on the strain rate seen in the frame that spins with the shaft.  With
+    z = x + iy per node pair, the rotating-frame rate is (ż − iΩz)·e^{−iΩt}, so the damping force
+    −η K_e (ż − iΩz) gives in fixed coordinates the damping C_i = η K_e and a circulatory
+    (skew-coupled) stiffness Ω K_c with K_c = η·[[0, K_p], [−K_p, 0]] on the (x-plane, y-plane)
+    dofs (K_p the planar stiffness) — G. Genta, *Dynamics of Rotating Systems* (Springer 2005),
+    §4.5 and §9 (rotating damping, FE form), and M. I. Friswell et al., *Dynamics of Rotating
+    Machines* (2010), §3.8 and §5.8 (⚑ section numbers from memory).  On a Jeffcott rotor this
+    is K = [[k, Ωc_i], [−Ωc_i, k]], forward whirl unstable above Ω = ω_n (1 + c_e/c_i).
+    Viscous, not hysteretic: a hysteretic (frequency-independent) loss factor has no time-domain
+    form in the rotating frame outside steady whirl.
+    """
+    eta = require_positive(loss_time, "internal damping (loss time η)", "s", allow_zero=True, where="shaft element")
+    Ci = eta * K
+    Kc = np.zeros_like(K)
+    Kc[np.ix_(_XPLANE, _YPLANE)] = eta * K[np.ix_(_XPLANE, _XPLANE)]
+    Kc[np.ix_(_YPLANE, _XPLANE)] = -eta * K[np.ix_(_YPLANE, _YPLANE)]
+    return Ci, Kc

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..exceptions import ModelError, VibrolabWarning
 from ..validation import require_number, require_positive
-from .elements import NODE_DOFS, disk_matrices, shaft_element_matrices
+from .elements import NODE_DOFS, disk_matrices, rotating_damping_matrices, shaft_element_matrices
 
 _COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
 
@@ -47,6 +47,9 @@ class ShaftElement:
     node: int | None = None
     alpha: float = 0.0  # element proportional (Rayleigh) damping C_e = α M_e + β K_e, 1/s
     beta: float = 0.0   # s
+    #: internal (rotating) viscous damping C_r = η K_e in the frame spinning with the shaft, η in s:
+    #: adds η K_e to C and the circulatory Ω K_c to K (elements.rotating_damping_matrices)
+    internal_damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -242,6 +245,7 @@ class Rotor:
         if "base" not in self._cache:
             n = self.n_dof
             M, K, G, C = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+            Kcirc = np.zeros((n, n))
             for i, (start, e) in enumerate(zip(self._cache["starts"], self.shaft)):
                 Me, Ke, Ge = shaft_element_matrices(e.length, e.outer_diameter, e.inner_diameter, E=e.E, G=e.G,
                                                     rho=e.rho, shear=e.shear, rotary_inertia=e.rotary_inertia,
@@ -252,6 +256,10 @@ class Rotor:
                 G[sl, sl] += Ge
                 if e.alpha or e.beta:
                     C[sl, sl] += e.alpha * Me + e.beta * Ke
+                if e.internal_damping:
+                    Ci, Kc = rotating_damping_matrices(Ke, e.internal_damping)
+                    C[sl, sl] += Ci
+                    Kcirc[sl, sl] += Kc
             for d in self.disks:
                 Md, Gd = disk_matrices(d.mass, d.polar_inertia, d.diametral_inertia,
                                        where=f"{self.name}: disk {d.name or ''} at node {d.node}")
@@ -265,7 +273,14 @@ class Rotor:
                 K[sl, sl] += Kp
                 C[sl, sl] += Cp
             self._cache["base"] = (M, K, G, C)
+            self._cache["circulatory"] = Kcirc
         return self._cache["base"]
+
+    @property
+    def circulatory_matrix(self) -> np.ndarray:
+        """K_c per unit speed: the shafts' internal damping adds Ω·K_c to K (zero without it)."""
+        self._base()
+        return self._cache["circulatory"]
 
     @property
     def mass_matrix(self) -> np.ndarray:
@@ -293,11 +308,11 @@ class Rotor:
         return Kb, Cb
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(M, C(Ω) + Ω G, K(Ω)) at spin speed ``speed`` (rad/s)."""
+        """(M, C(Ω) + Ω G, K(Ω) + Ω K_c) at spin speed ``speed`` (rad/s)."""
         speed = require_number(speed, "speed", "rad/s", where=self.name)
         M, Ks, G, Cs = self._base()
         Kb, Cb = self.bearing_matrices(speed)
-        return M, Cs + Cb + speed * G, Ks + Kb
+        return M, Cs + Cb + speed * G, Ks + Kb + speed * self.circulatory_matrix
 
     # ------------------------------------------------------------------ summaries
     @property

@@ -187,7 +187,8 @@ class ReducedBasis:
         """Project the speed-independent matrices on ``phi`` (again after ``phi`` is changed)."""
         P = self.phi
         _, Ks, G, Cs = self.rotor._base()
-        self._M, self._K, self._G, self._C = (P.T @ A @ P for A in (self.rotor.mass_matrix, Ks, G, Cs))
+        self._M, self._K, self._G, self._C, self._Kc = (P.T @ A @ P for A in (self.rotor.mass_matrix, Ks, G, Cs,
+                                                                            self.rotor.circulatory_matrix))
         # each bearing through the relative motion of its two sides: journal − pedestal (or ground)
         self._rows = []
         for j, b in enumerate(self.rotor.bearings):
@@ -197,7 +198,7 @@ class ReducedBasis:
     def project(self, speed: float):
         """(Pᵀ M P, Pᵀ (C + ΩG) P, Pᵀ K P) at ``speed``: the shaft parts are projected once,
         the bearings' 2×2 blocks added through their two rows of the basis."""
-        K, C = self._K.copy(), self._C + speed * self._G
+        K, C = self._K + speed * self._Kc, self._C + speed * self._G
         for b, R in self._rows:
             kb, cb = b.coefficients(speed)
             K += R.T @ kb @ R

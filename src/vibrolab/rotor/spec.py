@@ -5,6 +5,7 @@
     E = "211 GPa"; G = "81.2 GPa"; rho = "7810 kg/m^3"
     [[shaft]]                      # sections end to end; `elements` splits one into equal elements
     length = "0.5 m"; outer_diameter = "40 mm"; inner_diameter = "0 mm"; elements = 5
+    internal_damping = "2e-5 s"    # optional: rotating viscous damping η (C_r = η K_e in the shaft's frame)
     [[disks]]                      # by inertia, or by geometry (width, outer/inner diameter, rho)
     node = 7; mass = "15 kg"; polar_inertia = "0.45 kg*m^2"; diametral_inertia = "0.23 kg*m^2"
     [[bearings]]                   # constant, or tables over `speeds`
@@ -28,7 +29,7 @@ from .model import Bearing, Disk, Pedestal, Rotor, ShaftElement
 
 _MATERIAL = {"E": ("pressure", 211e9), "G": ("pressure", 81.2e9), "rho": ("density", 7810.0)}
 _SHAFT = {"length", "outer_diameter", "inner_diameter", "elements", "E", "G", "rho", "alpha", "beta", "shear",
-          "rotary_inertia", "gyroscopic", "name"}
+          "rotary_inertia", "gyroscopic", "name", "internal_damping"}
 _DISK = {"node", "mass", "polar_inertia", "diametral_inertia", "width", "outer_diameter", "inner_diameter", "rho", "name"}
 _COEFF_DIM = {"kxx": "stiffness", "kxy": "stiffness", "kyx": "stiffness", "kyy": "stiffness",
               "cxx": "damping", "cxy": "damping", "cyx": "damping", "cyy": "damping"}
@@ -85,7 +86,9 @@ def rotor_from_spec(spec: dict, *, where: str = "rotor") -> Rotor:
         extra = {k: bool(sec[k]) for k in ("shear", "rotary_inertia", "gyroscopic") if k in sec}
         alpha = _q(sec, "alpha", "dimensionless", w, 0.0)
         beta = _q(sec, "beta", "time", w, 0.0)
-        shaft += [ShaftElement(length / n, do, di, alpha=alpha, beta=beta, **props, **extra) for _ in range(n)]
+        eta = _q(sec, "internal_damping", "time", w, 0.0)
+        shaft += [ShaftElement(length / n, do, di, alpha=alpha, beta=beta, internal_damping=eta, **props, **extra)
+                  for _ in range(n)]
     n_nodes = len(shaft) + 1
     disks = []
     for i, d in enumerate(spec.get("disks", []), 1):

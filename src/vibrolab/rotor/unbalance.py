@@ -156,13 +156,14 @@ def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceRe
         return _dense_response(rotor, items, speeds, probe)
     M = rotor.mass_matrix
     _, Ks, G, Cs = rotor._base()
-    u = max(_bandwidth(M), _bandwidth(Ks), _bandwidth(G), _bandwidth(Cs), 1)
-    bM, bK, bG, bC = (_band(A.astype(complex), u) for A in (M, Ks, G, Cs))
+    Kc = rotor.circulatory_matrix  # internal damping: Ω K_c
+    u = max(_bandwidth(M), _bandwidth(Ks), _bandwidth(G), _bandwidth(Cs), _bandwidth(Kc), 1)
+    bM, bK, bG, bC, bKc = (_band(A.astype(complex), u) for A in (M, Ks, G, Cs, Kc))
     n = rotor.n_dof
     X, Y = np.empty(speeds.size, complex), np.empty(speeds.size, complex)
     bearing_pos = [(b, 4 * b.node) for b in rotor.bearings]
     for i, s in enumerate(speeds):
-        ab = bK - s * s * bM + 1j * s * (bC + s * bG)
+        ab = bK + s * bKc - s * s * bM + 1j * s * (bC + s * bG)
         for b, p in bearing_pos:
             kb, cb = b.coefficients(s)
             z = kb + 1j * s * cb
