@@ -16,6 +16,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.optimize
 
 from ..exceptions import ModelError
 from .model import Bearing, Rotor
@@ -97,31 +98,11 @@ def stability_screen(rotor: Rotor, speed: float, *, node=None, max_cross_couplin
     sign = np.flatnonzero((deltas[:-1] > 0) & (deltas[1:] <= 0))
     if sign.size:
         i = sign[0]
-        threshold = _refine_threshold(delta, Q[i], Q[i + 1], deltas[i], deltas[i + 1])
+        # δ(Q) = 0 inside the sampled bracket, by Brent's method (scipy.optimize.brentq)
+        threshold = float(Q[i + 1]) if deltas[i + 1] == 0 else \
+            float(scipy.optimize.brentq(delta, Q[i], Q[i + 1], xtol=1e-9 * Q[i + 1], rtol=1e-10))
     passes = None
     if anticipated is not None:
         passes = bool(np.interp(anticipated, Q, deltas) >= criterion)
     return StabilityScreen(float(speed), node, Q, deltas, threshold, criterion, anticipated, passes)
 
-
-def _refine_threshold(delta, q0, q1, d0, d1, iterations: int = 12) -> float:
-    """δ(Q) = 0 inside [q0, q1] (δ(q0) > 0 ≥ δ(q1)) by the Illinois method (regula falsi that
-    halves the retained end's value when one end repeats); stops at 1e-6 of the bracket."""
-    side = 0
-    q = q0
-    for _ in range(iterations):
-        q = q0 - d0 * (q1 - q0) / (d1 - d0)
-        d = delta(q)
-        if d == 0 or abs(q1 - q0) <= 1e-6 * max(abs(q1), 1.0):
-            break
-        if d > 0:
-            q0, d0 = q, d
-            if side == -1:
-                d1 /= 2
-            side = -1
-        else:
-            q1, d1 = q, d
-            if side == 1:
-                d0 /= 2
-            side = 1
-    return float(q)
