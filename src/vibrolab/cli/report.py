@@ -44,6 +44,9 @@ def report(model, set_items, out, fmt, open_, quiet, operating, speed_range):
 
         rep = rotor_report(model, set_items, operating, speed_range)
     else:
+        for flag, value in (("--operating", operating), ("--speed", speed_range)):
+            if value is not None:
+                raise click.BadParameter(f"{flag} applies to rotor reports only ({model!r} is not a rotor)", param_hint=flag)
         system = load_model_from_cli(model, set_items)
         rep = build_report(system, progress=not quiet)
     path = rep.write_html(out) if fmt == "html" else rep.write_markdown(out)
