@@ -125,6 +125,10 @@ def test_rotor_options_and_errors(run_cli, tmp_path):
     assert code == 2 and "descending" in err
     code, _, err = run_cli("report", "jeffcott", "--set", "a=1", "--out", tmp_path / "b.html")
     assert code == 2 and "--set" in err
+    theirs = tmp_path / "theirs.html"
+    theirs.write_text("not vibrolab's")
+    code, _, err = run_cli("report", "jeffcott", "--out", theirs)
+    assert code == 2 and "not written by vibrolab" in err and theirs.read_text() == "not vibrolab's"
     code, _, err = run_cli("report", "quarter-car-2dof", "--operating", "3000:3600 rpm", "--out", tmp_path / "c.html")
     assert code == 2 and "rotor reports only" in err
     assert not any((tmp_path / n).exists() for n in ("a.html", "b.html", "c.html"))

@@ -42,7 +42,7 @@ def report(model, set_items, out, fmt, open_, quiet, operating, speed_range):
     if is_rotor_ref(model):  # a rotor file or a library rotor: the rotor report
         from ._rotor_report import rotor_report
 
-        rep = rotor_report(model, set_items, operating, speed_range)
+        rep = rotor_report(model, set_items, operating, speed_range, out)
     else:
         for flag, value in (("--operating", operating), ("--speed", speed_range)):
             if value is not None:

@@ -148,7 +148,7 @@ def plot_rotor_layout(rotor, *, ax=None, **style):
     z = rotor.nodes_z
     length = float(z[-1]) or 1.0
     fig, ax = _axes(ax, (8.5, 3.6))
-    starts = rotor._cache["starts"]
+    starts = rotor.element_starts
     r_max = max(e.outer_diameter for e in rotor.shaft) / 2
     for start, e in zip(starts, rotor.shaft):
         z0, ro, ri = z[start], e.outer_diameter / 2, e.inner_diameter / 2

@@ -203,6 +203,11 @@ class Rotor:
         return max(self._cache["starts"]) + 2
 
     @property
+    def element_starts(self) -> tuple:
+        """The first node of every shaft element (element i joins node starts[i] and starts[i] + 1)."""
+        return self._cache["starts"]
+
+    @property
     def n_shaft_dof(self) -> int:
         """The rotor's own dofs, 4 per node; pedestal dofs (x, y each) follow them."""
         return 4 * self.n_nodes

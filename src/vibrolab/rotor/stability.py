@@ -100,7 +100,7 @@ def stability_screen(rotor: Rotor, speed: float, *, node=None, max_cross_couplin
         i = sign[0]
         # δ(Q) = 0 inside the sampled bracket, by Brent's method (scipy.optimize.brentq)
         threshold = float(Q[i + 1]) if deltas[i + 1] == 0 else \
-            float(scipy.optimize.brentq(delta, Q[i], Q[i + 1], xtol=1e-9 * Q[i + 1], rtol=1e-10))
+            float(scipy.optimize.brentq(delta, Q[i], Q[i + 1], xtol=1e-13 * Q[i + 1], rtol=1e-10))
     passes = None
     if anticipated is not None:
         passes = bool(np.interp(anticipated, Q, deltas) >= criterion)
