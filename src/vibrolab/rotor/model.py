@@ -22,7 +22,7 @@ import numpy as np
 
 from ..exceptions import ModelError, VibrolabWarning
 from ..validation import require_number, require_positive
-from .elements import NODE_DOFS, disk_matrices, shaft_element_matrices
+from .elements import NODE_DOFS, disk_matrices, rotating_damping_matrices, shaft_element_matrices
 
 _COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
 
@@ -47,6 +47,9 @@ class ShaftElement:
     node: int | None = None
     alpha: float = 0.0  # element proportional (Rayleigh) damping C_e = α M_e + β K_e, 1/s
     beta: float = 0.0   # s
+    #: internal (rotating) viscous damping C_r = η K_e in the frame spinning with the shaft, η in s:
+    #: adds η K_e to C and the circulatory Ω K_c to K (elements.rotating_damping_matrices)
+    internal_damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -58,6 +61,37 @@ class Disk:
     polar_inertia: float
     diametral_inertia: float
     name: str = ""
+
+
+@dataclass(frozen=True)
+class Pedestal:
+    """A support mass between a bearing and ground: mass (kg), its stiffness (N/m) and damping
+    (N·s/m) to ground in x and y (``kyy``/``cyy`` default to the x values).
+
+    The bearing then acts between the journal and the pedestal, −k·(q_journal − q_pedestal), and
+    the pedestal carries two more degrees of freedom (x, y) placed after the rotor's nodes
+    (Friswell et al. 2010, §5.6 "foundations"; Vance, *Rotordynamics of Turbomachinery*, 1988, §3).
+    """
+
+    mass: float
+    kxx: float
+    kyy: float | None = None
+    cxx: float = 0.0
+    cyy: float | None = None
+
+    def __post_init__(self):
+        where = "pedestal"
+        object.__setattr__(self, "mass", require_positive(self.mass, "mass", "kg", where=where))
+        for c in ("kxx", "kyy", "cxx", "cyy"):
+            v = getattr(self, c)
+            if v is None:
+                v = getattr(self, c[0] + "xx")
+            unit = "N/m" if c[0] == "k" else "N*s/m"
+            object.__setattr__(self, c, require_positive(v, c, unit, allow_zero=True, where=where))
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, K, C) 2×2 on the pedestal's (x, y): diag(m, m), diag(kxx, kyy), diag(cxx, cyy)."""
+        return (np.diag([self.mass, self.mass]), np.diag([self.kxx, self.kyy]), np.diag([self.cxx, self.cyy]))
 
 
 @dataclass(frozen=True)
@@ -79,6 +113,7 @@ class Bearing:
     cyx: object = 0.0
     speeds: object = None
     name: str = ""
+    pedestal: Pedestal | None = None
     _table: dict = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
@@ -101,6 +136,8 @@ class Bearing:
             raise ModelError(f"{where}: speeds must be strictly ascending")
         object.__setattr__(self, "_table", table)
         object.__setattr__(self, "speeds", speeds)
+        if self.pedestal is not None and not isinstance(self.pedestal, Pedestal):
+            raise ModelError(f"{where}: pedestal must be a Pedestal, got {type(self.pedestal).__name__}")
 
     def coefficients(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
         """(K 2×2, C 2×2) at ``speed`` (rad/s)."""
@@ -169,6 +206,8 @@ class Rotor:
     disks: tuple = ()
     bearings: tuple = ()
     name: str = "rotor"
+    #: (minimum, maximum continuous speed) in rad/s, where the rotor file gives them (API 684 margins)
+    operating_speeds: tuple | None = None
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
@@ -177,6 +216,15 @@ class Rotor:
         object.__setattr__(self, "bearings", tuple(self.bearings))
         if not self.shaft:
             raise ModelError(f"{self.name}: a rotor needs at least one shaft element")
+        if self.operating_speeds is not None:
+            ops = tuple(self.operating_speeds)
+            if len(ops) != 2:
+                raise ModelError(f"{self.name}: operating speeds must be (minimum, maximum), got {ops!r}")
+            lo = require_positive(ops[0], "minimum continuous speed", "rad/s", allow_zero=True, where=self.name)
+            hi = require_positive(ops[1], "maximum continuous speed", "rad/s", where=self.name)
+            if hi < lo:
+                raise ModelError(f"{self.name}: maximum continuous speed {hi:g} rad/s is below the minimum {lo:g} rad/s")
+            object.__setattr__(self, "operating_speeds", (lo, hi))
         starts = [i if e.node is None else e.node for i, e in enumerate(self.shaft)]
         if any(isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0 for n in starts):
             raise ModelError(f"{self.name}: shaft element nodes must be non-negative integers")
@@ -198,8 +246,33 @@ class Rotor:
         return max(self._cache["starts"]) + 2
 
     @property
-    def n_dof(self) -> int:
+    def element_starts(self) -> tuple:
+        """The first node of every shaft element (element i joins node starts[i] and starts[i] + 1)."""
+        return self._cache["starts"]
+
+    @property
+    def n_shaft_dof(self) -> int:
+        """The rotor's own dofs, 4 per node; pedestal dofs (x, y each) follow them."""
         return 4 * self.n_nodes
+
+    @property
+    def n_dof(self) -> int:
+        return 4 * self.n_nodes + 2 * len(self.pedestal_dofs)
+
+    @property
+    def pedestal_dofs(self) -> dict:
+        """{index of the bearing in ``bearings``: its pedestal's first dof (x; y is the next)}."""
+        if "pedestals" not in self._cache:
+            first = 4 * self.n_nodes
+            ped = [j for j, b in enumerate(self.bearings) if b.pedestal is not None]
+            self._cache["pedestals"] = {j: first + 2 * i for i, j in enumerate(ped)}
+        return self._cache["pedestals"]
+
+    def bearing_rows(self, j: int) -> tuple[list, list | None]:
+        """(journal x/y dofs, pedestal x/y dofs or None) of bearing ``j``."""
+        b = self.bearings[j]
+        p = self.pedestal_dofs.get(j)
+        return [4 * b.node, 4 * b.node + 1], (None if p is None else [p, p + 1])
 
     @property
     def nodes_z(self) -> np.ndarray:
@@ -211,7 +284,8 @@ class Rotor:
 
     @property
     def dofs(self) -> tuple:
-        return tuple(f"n{i}.{d}" for i in range(self.n_nodes) for d in NODE_DOFS)
+        return tuple(f"n{i}.{d}" for i in range(self.n_nodes) for d in NODE_DOFS) + \
+            tuple(f"pedestal{self.bearings[j].node}.{d}" for j in self.pedestal_dofs for d in ("x", "y"))
 
     # ------------------------------------------------------------------ matrices
     def _base(self):
@@ -219,6 +293,7 @@ class Rotor:
         if "base" not in self._cache:
             n = self.n_dof
             M, K, G, C = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+            Kcirc = np.zeros((n, n))
             for i, (start, e) in enumerate(zip(self._cache["starts"], self.shaft)):
                 Me, Ke, Ge = shaft_element_matrices(e.length, e.outer_diameter, e.inner_diameter, E=e.E, G=e.G,
                                                     rho=e.rho, shear=e.shear, rotary_inertia=e.rotary_inertia,
@@ -229,14 +304,31 @@ class Rotor:
                 G[sl, sl] += Ge
                 if e.alpha or e.beta:
                     C[sl, sl] += e.alpha * Me + e.beta * Ke
+                if e.internal_damping:
+                    Ci, Kc = rotating_damping_matrices(Ke, e.internal_damping)
+                    C[sl, sl] += Ci
+                    Kcirc[sl, sl] += Kc
             for d in self.disks:
                 Md, Gd = disk_matrices(d.mass, d.polar_inertia, d.diametral_inertia,
                                        where=f"{self.name}: disk {d.name or ''} at node {d.node}")
                 sl = slice(4 * d.node, 4 * d.node + 4)
                 M[sl, sl] += Md
                 G[sl, sl] += Gd
+            for j, p in self.pedestal_dofs.items():  # pedestal mass and its support to ground
+                Mp, Kp, Cp = self.bearings[j].pedestal.matrices()
+                sl = slice(p, p + 2)
+                M[sl, sl] += Mp
+                K[sl, sl] += Kp
+                C[sl, sl] += Cp
             self._cache["base"] = (M, K, G, C)
+            self._cache["circulatory"] = Kcirc
         return self._cache["base"]
+
+    @property
+    def circulatory_matrix(self) -> np.ndarray:
+        """K_c per unit speed: the shafts' internal damping adds Ω·K_c to K (zero without it)."""
+        self._base()
+        return self._cache["circulatory"]
 
     @property
     def mass_matrix(self) -> np.ndarray:
@@ -251,19 +343,24 @@ class Rotor:
         """(K_b, C_b) n_dof×n_dof of every bearing and seal at ``speed`` (rad/s)."""
         n = self.n_dof
         Kb, Cb = np.zeros((n, n)), np.zeros((n, n))
-        for b in self.bearings:
+        for j, b in enumerate(self.bearings):
             k, c = b.coefficients(speed)
-            ix = np.ix_([4 * b.node, 4 * b.node + 1], [4 * b.node, 4 * b.node + 1])
+            journal, pedestal = self.bearing_rows(j)
+            ix = np.ix_(journal, journal)
             Kb[ix] += k
             Cb[ix] += c
+            if pedestal is not None:  # the bearing acts on q_journal − q_pedestal
+                for rows, cols, sign in ((pedestal, pedestal, 1), (journal, pedestal, -1), (pedestal, journal, -1)):
+                    Kb[np.ix_(rows, cols)] += sign * k
+                    Cb[np.ix_(rows, cols)] += sign * c
         return Kb, Cb
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(M, C(Ω) + Ω G, K(Ω)) at spin speed ``speed`` (rad/s)."""
+        """(M, C(Ω) + Ω G, K(Ω) + Ω K_c) at spin speed ``speed`` (rad/s)."""
         speed = require_number(speed, "speed", "rad/s", where=self.name)
         M, Ks, G, Cs = self._base()
         Kb, Cb = self.bearing_matrices(speed)
-        return M, Cs + Cb + speed * G, Ks + Kb
+        return M, Cs + Cb + speed * G, Ks + Kb + speed * self.circulatory_matrix
 
     # ------------------------------------------------------------------ summaries
     @property

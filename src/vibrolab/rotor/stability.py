@@ -12,9 +12,11 @@ the stability threshold.  For a Jeffcott rotor with damping c the threshold is Q
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.optimize
 
 from ..exceptions import ModelError
 from .model import Bearing, Rotor
@@ -86,19 +88,21 @@ def stability_screen(rotor: Rotor, speed: float, *, node=None, max_cross_couplin
             if rotor.bearings else 1e6
     if not (max_cross_coupling > 0):
         raise ModelError(f"{rotor.name}: maximum cross-coupling must be positive, got {max_cross_coupling!r}")
-    Q = np.linspace(0.0, max_cross_coupling, points)
-    deltas = []
-    for q in Q:
+    def delta(q):
         extra = Bearing(node, kxx=0.0, kyy=0.0, kxy=q, kyx=-q, name="applied cross-coupling")
-        r = Rotor(rotor.shaft, rotor.disks, rotor.bearings + (extra,), name=rotor.name)
-        deltas.append(_first_forward_log_dec(r, speed))
-    deltas = np.array(deltas)
+        return _first_forward_log_dec(dataclasses.replace(rotor, bearings=rotor.bearings + (extra,)), speed)
+
+    Q = np.linspace(0.0, max_cross_coupling, points)
+    deltas = np.array([delta(q) for q in Q])
     threshold = None
     sign = np.flatnonzero((deltas[:-1] > 0) & (deltas[1:] <= 0))
     if sign.size:
         i = sign[0]
-        threshold = float(Q[i] + deltas[i] * (Q[i + 1] - Q[i]) / (deltas[i] - deltas[i + 1]))
+        # δ(Q) = 0 inside the sampled bracket, by Brent's method (scipy.optimize.brentq)
+        threshold = float(Q[i + 1]) if deltas[i + 1] == 0 else \
+            float(scipy.optimize.brentq(delta, Q[i], Q[i + 1], xtol=1e-13 * Q[i + 1], rtol=1e-10))
     passes = None
     if anticipated is not None:
         passes = bool(np.interp(anticipated, Q, deltas) >= criterion)
     return StabilityScreen(float(speed), node, Q, deltas, threshold, criterion, anticipated, passes)
+
