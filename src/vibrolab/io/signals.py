@@ -91,8 +91,10 @@ def read_signal(path, *, channel=None, fs=None, variable=None, units=None, time_
     Raises
     ------
     SignalError
-        A missing, empty or unreadable file, an unknown channel, or a missing, inconsistent
-        or badly written sampling rate (an ``fs`` whose unit is not a frequency).
+        An empty or unreadable file, an unknown channel, or a missing, inconsistent or badly
+        written sampling rate (an ``fs`` whose unit is not a frequency).
+    FileNotFoundError
+        A file that does not exist (the CLI checks this before calling).
 
     Examples
     --------
