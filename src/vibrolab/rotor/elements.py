@@ -145,7 +145,8 @@ def disk_from_geometry(width, outer_diameter, inner_diameter, rho):
     return m, Ip, Id
 
 
-def rotating_damping_matrices(K: np.ndarray, loss_time: float) -> tuple[np.ndarray, np.ndarray]:
+def rotating_damping_matrices(K: np.ndarray, loss_time: float, *,
+                              where: str = "shaft element") -> tuple[np.ndarray, np.ndarray]:
     """(C_i, K_c) 8×8 of a shaft element's internal (rotating) viscous damping C_r = η K_e.
 
     Material damping acts on the strain rate seen in the frame that spins with the shaft.  With
@@ -159,7 +160,7 @@ def rotating_damping_matrices(K: np.ndarray, loss_time: float) -> tuple[np.ndarr
     Viscous, not hysteretic: a hysteretic (frequency-independent) loss factor has no time-domain
     form in the rotating frame outside steady whirl.
     """
-    eta = require_positive(loss_time, "internal damping (loss time η)", "s", allow_zero=True, where="shaft element")
+    eta = require_positive(loss_time, "internal damping (loss time η)", "s", allow_zero=True, where=where)
     Ci = eta * K
     Kc = np.zeros_like(K)
     Kc[np.ix_(_XPLANE, _YPLANE)] = eta * K[np.ix_(_XPLANE, _XPLANE)]

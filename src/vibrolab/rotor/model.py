@@ -262,7 +262,7 @@ class Rotor:
                 if e.alpha or e.beta:
                     C[sl, sl] += e.alpha * Me + e.beta * Ke
                 if e.internal_damping:
-                    Ci, Kc = rotating_damping_matrices(Ke, e.internal_damping)
+                    Ci, Kc = rotating_damping_matrices(Ke, e.internal_damping, where=f"{self.name}: shaft element {i + 1}")
                     C[sl, sl] += Ci
                     Kcirc[sl, sl] += Kc
             for d in self.disks:
