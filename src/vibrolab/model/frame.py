@@ -81,6 +81,7 @@ class Frame:
     springs: list = field(default_factory=list)
     dampers: list = field(default_factory=list)
     rayleigh: tuple = (0.0, 0.0)
+    _beam_names: set = field(default_factory=set, repr=False, compare=False)  # O(1) duplicate check
 
     def _ctx(self, what):
         return f"{self.where}: {what}" if self.where else what
@@ -114,7 +115,9 @@ class Frame:
                 raise ModelError(f"{where}: unknown node {node!r}; known: {list(self.nodes)}")
         if start == end:
             raise ModelError(f"{where}: start and end are the same node {start!r}")
-        if any(b.name == name for b in self.beams) or name in self.nodes:
+        if len(self._beam_names) != len(self.beams):  # beams appended directly: re-index
+            self._beam_names = {b.name for b in self.beams}
+        if name in self._beam_names or name in self.nodes:
             raise ModelError(f"{where}: duplicate name")
         if not isinstance(section, Section):
             section = parse_section(section, poisson_ratio=poisson_ratio, where=where)
@@ -128,6 +131,7 @@ class Frame:
         self.beams.append(_Beam(name, start, end, section, e, require_positive(density, "density", "kg/m^3", where=where),
                                 g, require_int(n_elements, "n_elements", minimum=1, maximum=10_000_000, where=where),
                                 theory, mass, tuple(orientation)))
+        self._beam_names.add(name)
         return name
 
     def support(self, node: str, kind="clamped", *, base: str | None = None, base_dof: str = "uy") -> None:

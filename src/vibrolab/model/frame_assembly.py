@@ -18,6 +18,9 @@ def _mesh(frame):
     index = {n: i for i, n in enumerate(names)}
     groups = []
     for b in frame.beams:
+        if b.n_elements == 1:  # the common case of big frames: no interior nodes
+            groups.append((b, np.array([index[b.start]]), np.array([index[b.end]])))
+            continue
         p0, p1 = frame.nodes[b.start], frame.nodes[b.end]
         inner = [f"{b.name}.{i}" for i in range(1, b.n_elements)]
         for i, label in enumerate(inner, start=1):
@@ -29,11 +32,32 @@ def _mesh(frame):
     return names, np.array(pos), groups
 
 
-def _scatter(rows, cols, data, n):
+def _block_assemble(a, c, matrices, n_nodes, nd):
+    """Global CSR matrices (all node dofs) from element matrices (n_el, 2nd, 2nd) joining
+    nodes ``a`` → ``c``.  The direct stiffness method summed per node block: the 4 n_el
+    (node, node) blocks are sorted once by key and summed with ``add.reduceat`` into a BSR
+    matrix (Cook et al., *Concepts and Applications of FEA*, 4th ed., §2.5 — assembly is the
+    sum of element blocks at their node pairs); one sort of 4 n_el keys serves every matrix,
+    instead of sorting (2nd)² n_el triplets per matrix."""
     import scipy.sparse as sp
 
-    keep = (rows >= 0) & (cols >= 0)
-    return sp.coo_matrix((data[keep], (rows[keep], cols[keep])), shape=(n, n)).tocsr()
+    br = np.concatenate([a, a, c, c]).astype(np.int64)
+    bc = np.concatenate([a, c, a, c]).astype(np.int64)
+    key = br * n_nodes + bc
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    starts = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+    uk = ks[starts]
+    rows, cols = uk // n_nodes, (uk % n_nodes).astype(np.int32)
+    indptr = np.searchsorted(rows, np.arange(n_nodes + 1)).astype(np.int32)
+    m = len(key)
+    gather = sp.csr_matrix((np.ones(m), order, np.r_[starts, m]), shape=(len(starts), m))  # sums each key's blocks
+    out = []
+    for e in matrices:
+        blocks = np.concatenate([e[:, :nd, :nd], e[:, :nd, nd:], e[:, nd:, :nd], e[:, nd:, nd:]])
+        data = np.asarray(gather @ blocks.reshape(m, nd * nd)).reshape(-1, nd, nd)
+        out.append(sp.bsr_matrix((data, cols, indptr), shape=(n_nodes * nd, n_nodes * nd)).tocsr())
+    return out
 
 
 def assemble_frame(frame) -> System:
@@ -49,7 +73,8 @@ def assemble_frame(frame) -> System:
                  limit=2**25, what="matrix entries", where=frame._ctx(frame.name or "frame"), error=ModelError)
     names, pos, groups = _mesh(frame)
     labels = [f"{n}.{d}" for n in names for d in frame.node_dofs]
-    unknown = [s for s in frame.supports if s not in labels]
+    known = set(labels)
+    unknown = [s for s in frame.supports if s not in known]
     if unknown:
         raise ModelError(frame._ctx(f"support on unknown dof {unknown[0]!r}"))
     held = np.array([lab in frame.supports for lab in labels])
@@ -60,33 +85,56 @@ def assemble_frame(frame) -> System:
     if n == 0:
         raise ModelError(frame._ctx("every dof is supported; nothing can move"))
     bases = sorted({b for b in frame.supports.values() if b})
-    rows, cols, kd, md = [], [], [], []
-    full_k = []
-    for b, a, c in groups:
-        ke, me = _element_matrices(frame, b, pos[a], pos[c])
-        gdof = np.concatenate([a[:, None] * nd + np.arange(nd), c[:, None] * nd + np.arange(nd)], axis=1)
-        r = np.repeat(gdof, gdof.shape[1], axis=1).ravel()
-        q = np.tile(gdof, (1, gdof.shape[1])).ravel()
-        rows.append(r), cols.append(q), kd.append(ke.ravel()), md.append(me.ravel())
-    r_all, c_all = np.concatenate(rows), np.concatenate(cols)
-    k_all, m_all = np.concatenate(kd), np.concatenate(md)
-    fr, fc = free_index[r_all], free_index[c_all]
-    K = _scatter(fr, fc, k_all, n)
-    M = _scatter(fr, fc, m_all, n)
+    parts = list(_grouped_element_matrices(frame, groups, pos))
+    a = np.concatenate([p[2] for p in parts])
+    c = np.concatenate([p[3] for p in parts])
+    ke = np.concatenate([p[0] for p in parts])
+    K, M = _block_assemble(a, c, (ke, np.concatenate([p[1] for p in parts])), len(names), nd)
+    free = np.flatnonzero(~held)
+    K, M = K[free][:, free], M[free][:, free]
     K, M, C = _point_parts(frame, K, M, dofs)
-    kb = _base_stiffness(frame, labels, free_index, r_all, c_all, k_all, bases, n)
+    kb = _base_stiffness(frame, labels, free_index, a, c, ke, bases, n)
     alpha, beta = frame.rayleigh
     if alpha or beta:
         C = C + alpha * M + beta * K
     kinds = ["rotation" if d.rsplit(".", 1)[1] in ROTATIONS else "translation" for d in dofs]
-    system = System.from_matrices(M, K, C, dofs, name=frame.name, dof_kinds=kinds, bases=bases,
-                                  base_stiffness=kb, base_damping=np.zeros((n, len(bases))) if bases else None)
+    sections = {}  # one dict per distinct section object
+    for b in frame.beams:
+        if id(b.section) not in sections:
+            sections[id(b.section)] = b.section.to_dict()
     meta = {"frame": {"dimension": frame.dimension, "nodes": {k: v.tolist() for k, v in frame.nodes.items()},
                       "beams": [{"name": b.name, "start": b.start, "end": b.end, "n_elements": b.n_elements,
-                                 "theory": b.theory, "mass": b.mass, "section": b.section.to_dict()}
+                                 "theory": b.theory, "mass": b.mass, "section": sections[id(b.section)]}
                                 for b in frame.beams],
                       "supports": dict(frame.supports)}}
-    return system.replace(metadata=meta)
+    # one System construction (System.replace would validate and copy the matrices again)
+    return System(dofs=tuple(dofs), mass_matrix=M, stiffness_matrix=K, damping_matrix=C, dof_kinds=tuple(kinds),
+                  bases=tuple(bases), base_stiffness=kb, base_damping=np.zeros((n, len(bases))) if bases else None,
+                  name=frame.name, metadata=meta)
+
+
+def _grouped_element_matrices(frame, groups, pos):
+    """(K_e, M_e, start nodes, end nodes) per (theory, mass kind): one vectorised call for all
+    the beams that share them (properties and orientations go in per element), so a frame of
+    50,000 one-element beams costs a few array operations, not 50,000 calls."""
+    by_kind = {}
+    for b, a, c in groups:
+        by_kind.setdefault((b.theory, b.mass), []).append((b, a, c))
+    for (theory, mass), items in by_kind.items():
+        a = np.concatenate([x[1] for x in items])
+        c = np.concatenate([x[2] for x in items])
+        table = np.array([(b.section.area, b.youngs_modulus, b.density, b.shear_modulus, b.section.shear_coefficient,
+                           b.section.second_moment, b.section.second_moment_y, b.section.torsion_constant,
+                           *b.orientation) for b, _, _ in items], dtype=float)
+        table = np.repeat(table, [len(x[1]) for x in items], axis=0)  # one row per element
+        common = dict(area=table[:, 0], youngs_modulus=table[:, 1], density=table[:, 2], shear_modulus=table[:, 3],
+                      shear_coefficient=table[:, 4], theory=theory, mass=mass)
+        if frame.dimension == 2:
+            ke, me = plane_frame_matrices(pos[a], pos[c], second_moment=table[:, 5], **common)
+        else:
+            ke, me = space_frame_matrices(pos[a], pos[c], second_moment_y=table[:, 6], second_moment_z=table[:, 5],
+                                          torsion_constant=table[:, 7], orientation=table[:, 8:11], **common)
+        yield ke, me, a, c
 
 
 def _element_matrices(frame, b, p0, p1):
@@ -137,10 +185,15 @@ def _point_parts(frame, K, M, dofs):
     return K + scatter(parts["spring"]), M, scatter(parts["damper"])
 
 
-def _base_stiffness(frame, labels, free_index, r_all, c_all, k_all, bases, n):
+def _base_stiffness(frame, labels, free_index, a, c, ke, bases, n):
     """K_b = −K_qu summed over the held dofs that follow each base (rigid support motion)."""
     if not bases:
         return None
+    nd = len(frame.node_dofs)
+    gdof = np.concatenate([a[:, None] * nd + np.arange(nd), c[:, None] * nd + np.arange(nd)], axis=1)
+    r_all = np.repeat(gdof, gdof.shape[1], axis=1).ravel()
+    c_all = np.tile(gdof, (1, gdof.shape[1])).ravel()
+    k_all = ke.ravel()
     kb = np.zeros((n, len(bases)))
     follow = np.full(len(labels), -1)
     for lab, base in frame.supports.items():
