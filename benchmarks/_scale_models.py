@@ -3,7 +3,7 @@
 ``lattice_mast`` — a cantilevered tubular lattice mast of beam elements (space frame, 6 dofs
 per node): rings of ``ring`` nodes on a circle of radius ``radius``, ``bays`` bays of height
 ``bay``, each bay with ring members, longitudinal chords and one diagonal per face; the base
-ring is clamped.  ``bays=521, ring=32`` gives 100,032 dofs.
+ring is clamped.  ``bays=1042, ring=16`` gives 100,032 dofs.
 
 Why a lattice and not one long beam: a single cantilever meshed into 33,334 elements (100,002
 dofs) has ω²_max/ω²_1 ≈ 1e18, beyond double precision — its first frequency comes out wrong
@@ -17,7 +17,7 @@ from vibrolab.model.frame import Frame
 from vibrolab.model.section import parse_section
 
 
-def lattice_mast(bays: int = 521, ring: int = 32, *, radius: float = 0.5, bay: float = 0.1,
+def lattice_mast(bays: int = 1042, ring: int = 16, *, radius: float = 0.5, bay: float = 0.1,
                  beta: float = 2e-5) -> Frame:
     f = Frame("lattice-mast", dimension=3)
     sec = parse_section("tube:D=30mm,d=24mm")

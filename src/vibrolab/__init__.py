@@ -36,6 +36,7 @@ _PUBLIC = {
     "LinearSolver": "vibrolab.analysis.time:LinearSolver",
     "simulate_nonlinear": "vibrolab.analysis.nonlinear:simulate_nonlinear",
     "random_response": "vibrolab.analysis.random:random_response",
+    "truncated_frequency_response": "vibrolab.analysis.truncated_frf:truncated_frequency_response",
     # vehicle ride
     "iso8608_road": "vibrolab.vehicle.road:iso8608_road",
     "ride_random": "vibrolab.vehicle.ride:ride_random",

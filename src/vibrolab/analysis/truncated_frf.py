@@ -21,8 +21,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import ModelError, ParameterError
-from ..validation import require_int
-from .eigen import real_modes
 from .frequency import QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs, _unit
 
 
@@ -45,44 +43,108 @@ def _static_solve(K, B):
     return X
 
 
-def truncated_frequency_response(system, frequency_hz, *, n_modes, inputs=None, outputs=None,
-                                 quantity: str = "receptance", static_correction: bool = True) -> FrequencyResponse:
-    """FRF of ``system`` from its lowest ``n_modes`` modes, shaped (n_outputs, n_inputs, n_f).
+def truncated_frequency_response(system, frequency_hz, *, n_modes=None, inputs=None, outputs=None,
+                                 quantity: str = "receptance", static_correction: bool = True,
+                                 basis=None) -> FrequencyResponse:
+    """FRF of ``system`` by modal superposition on its lowest ``n_modes`` modes, with the static
+    (residual-flexibility) correction for the modes left out.
 
-    ``static_correction`` adds the residual flexibility of the discarded modes (see the module
-    docstring).  Needs proportional damping (Φᵀ C Φ diagonal on the retained modes)."""
+    Parameters
+    ----------
+    system : System
+        A model with proportional damping (Φᵀ C Φ diagonal on the retained modes) and, for the
+        correction, a non-singular stiffness matrix (no rigid-body mode).  Dense or sparse.
+    frequency_hz : array_like
+        Frequencies (Hz), shape (n_f,).
+    n_modes : int, optional
+        Number of modes kept (1 … n_dof).  Needed unless ``basis`` is given.
+    inputs, outputs : str or sequence of str, optional
+        Input dofs (unit forces) or base inputs (unit base displacement, force K_b u + C_b u̇),
+        and output dofs, points or element deformations, as in
+        :func:`vibrolab.frequency_response`.  Default: every dof.  Only the output rows are
+        formed (R Φ, n_out × N), so 10 outputs of a 100,000-dof model cost 10 × N numbers.
+    quantity : {"receptance", "mobility", "accelerance"}
+        Displacement, velocity or acceleration per input (×(iω)⁰, ¹, ²).
+    static_correction : bool
+        Add the residual flexibility G of the discarded modes (default True).
+    basis : ModalBasis, optional
+        Modes computed once by :func:`vibrolab.analysis.modal_basis.modal_basis` (and the
+        factor of K they kept), for many FRFs of one big model.
+
+    Returns
+    -------
+    FrequencyResponse
+        ``values`` shaped (n_outputs, n_inputs, n_f); ``method`` is
+        ``"modal-truncated-N"`` or ``"modal-truncated-N+static"``.
+
+    Notes
+    -----
+    With the lowest N mass-normalised modes φ_r, ω_r and d_r = φ_rᵀCφ_r = 2ζ_rω_r, the
+    receptance between output rows R and input forces B is
+
+        H(ω) ≈ Σ_{r≤N} Rφ_r φ_rᵀB / (ω_r² − ω² + iωd_r)  +  G,    G = R (K⁻¹ − Σ_{r≤N} φ_rφ_rᵀ/ω_r²) B
+
+    (Craig & Kurdila, *Fundamentals of Structural Dynamics*, 2nd ed., §14.3, the
+    mode-acceleration method; Ewins, *Modal Testing*, 2nd ed., §2.10, residual terms).  G is
+    the quasi-static response of the discarded modes (exact as ω → 0); without it the
+    truncated FRF misses their static flexibility at every frequency, with it the remaining
+    error is of order (ω/ω_{N+1})² and the discarded modes' damping.  Base inputs add
+    iω(…)C_b terms the same way.
+
+    Examples
+    --------
+    A clamped beam of 40 elements, the tip receptance from 4 modes against the full solve:
+
+    >>> import numpy as np
+    >>> from vibrolab.model.frame import Frame
+    >>> from vibrolab.analysis.frequency import frequency_response
+    >>> f = Frame("cantilever")
+    >>> f.add_node("root", (0.0, 0.0)); f.add_node("tip", (1.0, 0.0))
+    'root'
+    'tip'
+    >>> f.add_beam("beam", "root", "tip", section="rect:b=20mm,h=5mm", youngs_modulus=210e9,
+    ...            density=7850.0, n_elements=40)
+    'beam'
+    >>> f.support("root", "clamped"); f.set_rayleigh_damping(0.0, 1e-5)
+    >>> beam = f.build()
+    >>> hz = np.array([1.0, 5.0, 20.0])
+    >>> full = frequency_response(beam, hz, inputs="tip.uy", outputs="tip.uy").values[0, 0]
+    >>> for corr in (False, True):
+    ...     h = vibrolab.truncated_frequency_response(beam, hz, n_modes=4, inputs="tip.uy",
+    ...                                               outputs="tip.uy", static_correction=corr)
+    ...     print(corr, f"{np.max(np.abs(h.values[0, 0] / full - 1)):.1e}")
+    False 3.1e-02
+    True 1.5e-04
+    """
     if quantity not in QUANTITIES:
         raise ParameterError(f"quantity must be one of {list(QUANTITIES)}, got {quantity!r}")
-    n_modes = require_int(n_modes, "n_modes", minimum=1, maximum=system.n_dof)
+    if basis is None:
+        if n_modes is None:
+            raise ParameterError("n_modes: required (the number of modes kept) unless a basis is given")
+        from .modal_basis import modal_basis
+
+        basis = modal_basis(system, n_modes)
+    elif basis.system is not system:
+        raise ParameterError("basis: computed for another model; build it from this system")
+    basis.require_proportional("truncated FRF")
     f = _frequencies(frequency_hz)
     inputs = _names(inputs, system.dofs)
     outputs = _names(outputs, system.dofs)
     B0, B1, base_idx, in_units = _resolve_inputs(system, inputs)
     R, H, out_units = _resolve_outputs(system, outputs)
-    w2, phi, _ = real_modes(system, n_modes)
-    C = system.damping_matrix
-    Cm = phi.T @ (C @ phi)
-    diag = np.diag(Cm).copy()
-    scale = max(float(np.max(np.abs(Cm))), 1e-300)
-    if np.max(np.abs(Cm - np.diag(diag)), initial=0.0) > 1e-8 * scale:
-        raise ModelError(f"model {system.name!r}: truncated FRF needs proportional damping "
-                         "(C diagonal in the undamped modes)")
+    w2, phi, diag = basis.omega2, basis.shapes, basis.damping
     omega = 2.0 * np.pi * f
-    Rphi = np.asarray(R @ phi)  # (n_out, N)
+    Rphi = np.asarray(R @ phi)  # (n_out, N): only the requested rows
     P0, P1 = phi.T @ B0, phi.T @ B1  # (N, n_in)
-    den = w2[:, None] - omega[None, :] ** 2 + 1j * diag[:, None] * omega[None, :]  # (N, n_f)
+    inv = 1.0 / (w2[:, None] - omega[None, :] ** 2 + 1j * diag[:, None] * omega[None, :])  # (N, n_f)
     # Σ_r Rφ_r (φ_rᵀ B0 + iω φ_rᵀ B1) / den_r(ω)
-    values = np.einsum("or,ri,rf->oif", Rphi, P0, 1.0 / den) + 1j * omega * np.einsum("or,ri,rf->oif", Rphi, P1,
-                                                                                        1.0 / den)
+    values = np.einsum("or,ri,rf->oif", Rphi, P0, inv, optimize=True)
+    if np.any(P1):
+        values = values + 1j * omega * np.einsum("or,ri,rf->oif", Rphi, P1, inv, optimize=True)
     if static_correction:
-        if np.any(w2 <= 0):
-            raise ModelError("static_correction: the model has a rigid-body mode (singular stiffness)")
-        K = system.stiffness_matrix
-        G0 = np.asarray(R @ _static_solve(K, B0)) - Rphi @ (P0 / w2[:, None])
-        G1 = np.asarray(R @ _static_solve(K, B1)) - Rphi @ (P1 / w2[:, None]) if np.any(B1) else None
-        values = values + G0[:, :, None]
-        if G1 is not None:
-            values = values + 1j * omega[None, None, :] * G1[:, :, None]
+        values = values + basis.residual_flexibility(R, B0)[:, :, None]
+        if np.any(B1):
+            values = values + 1j * omega[None, None, :] * basis.residual_flexibility(R, B1)[:, :, None]
     for j, b in enumerate(base_idx):  # feedthrough of base motion into element deformations
         if b >= 0 and np.any(H[:, b]):
             values[:, j, :] += H[:, b][:, None]
@@ -91,9 +153,10 @@ def truncated_frequency_response(system, frequency_hz, *, n_modes, inputs=None, 
         values = values * (1j * omega)[None, None, :] ** power
     units = [[_unit(ou, iu, power) for iu in in_units] for ou in out_units]
     flat = {u for row in units for u in row}
+    N = basis.n_modes
     return FrequencyResponse(frequency_hz=f, values=values, inputs=inputs, outputs=outputs, quantity=quantity,
                              units=flat.pop() if len(flat) == 1 else units,
-                             method=f"modal-truncated-{n_modes}" + ("+static" if static_correction else ""),
+                             method=f"modal-truncated-{N}" + ("+static" if static_correction else ""),
                              model_name=system.name)
 
 
