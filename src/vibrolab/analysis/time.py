@@ -246,20 +246,28 @@ class LinearSolver:
 
     # -------------------------------------------------------------- solve
     def solve(self, forces=None, base=None, initial_displacement=None, initial_velocity=None, n_steps=None, *,
-              t0=0.0, time=None, quantities=QUANTITIES, progress=None) -> TimeResponse:
+              t0=0.0, time=None, quantities=QUANTITIES, progress=None, dofs=None) -> TimeResponse:
         """Response to one load.  The time axis is ``t0 + dt·arange(n_steps + 1)``, or the
-        length of the input arrays, or ``time`` (uniform with this solver's dt)."""
+        length of the input arrays, or ``time`` (uniform with this solver's dt).  ``dofs``
+        keeps only those dofs: on the modal path the memory is then O(len(dofs) · n_time),
+        not O(n_modes · n_time) (``_kept_dofs``); the result's ``dofs`` are those."""
         if time is not None:
             t, dt = check_time(time)
             if abs(dt - self.dt) > 1e-9 * self.dt:
                 raise SignalError(f"time: step {dt:g} s differs from the solver's dt = {self.dt:g} s")
         else:
             t = self._time_axis(self._array_length(forces, base), n_steps, float(t0))
-        return self._run(t, forces, base, initial_displacement, initial_velocity, quantities, progress)
+        return self._run(t, forces, base, initial_displacement, initial_velocity, quantities, progress, dofs)
 
-    def _run(self, t, forces, base, initial_displacement, initial_velocity, quantities=QUANTITIES, progress=None):
+    def _run(self, t, forces, base, initial_displacement, initial_velocity, quantities=QUANTITIES, progress=None,
+             dofs=None):
         """Solve on an already validated uniform time axis ``t``."""
         quantities = tuple(quantities)
+        if dofs is not None:
+            from ._kept_dofs import run_kept
+
+            return run_kept(self, t, dict(forces=forces, base=base, initial_displacement=initial_displacement,
+                                          initial_velocity=initial_velocity), quantities, dofs)
         for q in quantities:
             if q not in QUANTITIES:
                 raise SignalError(f"quantities: unknown {q!r}; choose from {QUANTITIES}")
@@ -309,6 +317,21 @@ class LinearSolver:
             Eb[i] += pb * (be @ w)
         return Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb
 
+    def _modal_inputs(self, loads, tmajor):
+        """Kernel inputs of one load: per-signal rows, modal force array P and its rule, η0, η'0."""
+        phi = self._phi
+        nm = phi.shape[1]
+        p00, p01, p10, p11, Gx, Gv = self._coef
+        sig = self._signal_rows(loads, nm, lambda b: phi.T @ b, Gx, Gv)
+        if loads.full_force is not None:
+            P = loads.full_force.T @ phi if tmajor else phi.T @ loads.full_force  # modal forces
+            fa, fb = loads.full_rule
+            full = (fa @ Gx, fb @ Gx, fa @ Gv, fb @ Gv, np.full(nm, fa[0]), np.full(nm, fb[0]))
+        else:
+            P = np.zeros((0, nm)) if tmajor else np.zeros((nm, 0))
+            full = (np.zeros(nm),) * 6
+        return sig, P, full, phi.T @ (self._M @ loads.q0), phi.T @ (self._M @ loads.v0)
+
     def _solve_modal(self, t, loads, quantities, progress):
         from ._recurrence import get_kernels
 
@@ -319,18 +342,8 @@ class LinearSolver:
         tmajor = nm >= TIME_OUTER_FROM  # many modes: time outer, modes inner (SIMD across modes)
         kernel = kernel_t if tmajor else kernel_m
         p00, p01, p10, p11, Gx, Gv = self._coef
-        Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb = self._signal_rows(loads, nm, lambda b: phi.T @ b, Gx, Gv)
-        if loads.full_force is not None:
-            P = loads.full_force.T @ phi if tmajor else phi.T @ loads.full_force  # modal forces
-            fa, fb = loads.full_rule
-            dxa, dxb, dva, dvb = fa @ Gx, fb @ Gx, fa @ Gv, fb @ Gv
-            daa, dab = np.full(nm, fa[0]), np.full(nm, fb[0])
-        else:
-            P = np.zeros((0, nm)) if tmajor else np.zeros((nm, 0))
-            dxa = dxb = dva = dvb = daa = dab = np.zeros(nm)
+        (Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb), P, (dxa, dxb, dva, dvb, daa, dab), x0, v0 = self._modal_inputs(loads, tmajor)
         use_p = loads.full_force is not None
-        x0 = phi.T @ (self._M @ loads.q0)
-        v0 = phi.T @ (self._M @ loads.v0)
         rows = self.rows
         want = set(quantities)
         # η'' is formed afterwards from the modal equations of motion (``_modal_forms``), which
@@ -531,7 +544,7 @@ NONLINEAR_OPTIONS = ("rtol", "atol", "max_steps", "max_step")
 
 def simulate(system, time, *, forces=None, base=None, initial_displacement=None, initial_velocity=None,
              method="exact", outputs=None, hold="linear", nonlinear_elements=None, progress=None,
-             **options) -> TimeResponse:
+             dofs=None, **options) -> TimeResponse:
     """Time response of ``system`` on the uniform time axis ``time`` (s).
 
     forces : dict {dof label: array | callable of t | number} or (n_dof, n_time) array, N (N·m)
@@ -542,6 +555,8 @@ def simulate(system, time, *, forces=None, base=None, initial_displacement=None,
         "nonlinear" (``nonlinear_elements=[...]``, see ``analysis.nonlinear``)
     outputs : derived outputs (element names, points, bases / "ground"), see ``_outputs``
     hold : "linear" (piecewise-linear input between samples) or "zoh" (piecewise-constant)
+    dofs : dof labels to keep (exact linear methods): only those rows are returned, and on the
+        modal path the modal state is never stored whole (memory scales with the dofs kept)
 
     Returns a frozen :class:`TimeResponse`.
     """
@@ -571,7 +586,7 @@ def simulate(system, time, *, forces=None, base=None, initial_displacement=None,
     path = {"exact": "auto", "modal": "modal", "state-space": "state-space"}[method]
     solver = LinearSolver(system, dt, hold=hold, outputs=outputs, path=path, warn=False)
     _warn_coarse(solver.natural_frequencies**2, dt, stacklevel=3)
-    return solver._run(t, forces, base, initial_displacement, initial_velocity, progress=progress)
+    return solver._run(t, forces, base, initial_displacement, initial_velocity, progress=progress, dofs=dofs)
 
 
 __all__ = ["simulate", "LinearSolver", "TimeResponse", "reference_response"]
