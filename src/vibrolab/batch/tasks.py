@@ -128,9 +128,24 @@ def _sdof(spec, chunk):
 def _modes(spec, params):
     from ..analysis.modal import modal_analysis
 
+    from ..analysis.defaults import default_mode_count
+
     n = int(spec.options.get("n_modes", 6))
-    res = modal_analysis(_model(spec, params))
-    return {**_flatten("natural_frequencies_hz", res.natural_frequencies_hz, n), **_flatten("damping_ratios", res.damping_ratios, n)}
+    system = _model(spec, params)
+    # above 300 dofs only the modes reported are solved for, the lowest 20 when no count is
+    # given (sparse solver), as `vibrolab modes` does; the row says so (issue #20)
+    defaulted = "n_modes" not in spec.options and default_mode_count(system.n_dof) is not None
+    solve = None if default_mode_count(system.n_dof) is None else (default_mode_count(system.n_dof) if defaulted
+                                                                     else min(n, system.n_dof))
+    res = modal_analysis(system, n_modes=solve)
+    row = {**_flatten("natural_frequencies_hz", res.natural_frequencies_hz, n), **_flatten("damping_ratios", res.damping_ratios, n)}
+    if solve is not None:
+        row["modes_solved"] = res.n_modes
+        row["modes_solver"] = res.method
+        if defaulted:
+            row["modes_note"] = (f"{system.n_dof} dofs > 300: the lowest {res.n_modes} modes by default "
+                                 "(set n_modes for another count)")
+    return row
 
 
 def _frf(spec, params):
