@@ -58,34 +58,44 @@ import json, resource, sys
 import numpy as np
 sys.path.insert(0, {tests!r})
 from test_kept_dofs import chain
-from vibrolab.analysis.time import LinearSolver, simulate
-n, nt, keep = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+from vibrolab.analysis.time import LinearSolver
+n, nt = int(sys.argv[1]), int(sys.argv[2])
 s = chain(n)
 t = np.arange(nt) * 1e-3
 f = np.sin(7.0 * t)
-simulate(s, t[:100], forces={{"m%d" % n: f[:100]}}, dofs=["m1"])  # compile and import first
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-r = LinearSolver(s, 1e-3, warn=False).solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",),
-                                            dofs=None if keep == "all" else ["m1", "m%d" % n])
-d = r.displacement if keep != "all" else r.dof_response(["m1"])
-after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(json.dumps({{"grow_mib": (after - before) / 1024}}))
+solver = LinearSolver(s, 1e-3, warn=False)
+
+def peak():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+w = LinearSolver(chain(n), 1e-3, warn=False)  # load the compiled kernels first
+w.solve(forces={{"m%d" % n: f[:300]}}, time=t[:300], quantities=("displacement",), dofs=["m1"])
+w.solve(forces={{"m%d" % n: f[:300]}}, time=t[:300], quantities=("displacement",)).dof_response(["m1"])
+p0 = peak()
+r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",), dofs=["m1", "m%d" % n])
+p1 = peak()  # kept: 2 rows
+r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",))
+d = r.dof_response(["m1"])
+p2 = peak()  # everything: the modal displacement (n × nt) is stored
+print(json.dumps({{"kept_mib": p1 - p0, "full_mib": p2 - p1}}))
 """
 
 
-def _grow(n, nt, keep):
+def _grow(n, nt):
     code = CHILD.format(tests=os.path.dirname(os.path.abspath(__file__)))
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
-    p = subprocess.run([sys.executable, "-c", code, str(n), str(nt), keep], capture_output=True, text=True, env=env,
-                       timeout=120)
+    p = subprocess.run([sys.executable, "-c", code, str(n), str(nt)], capture_output=True, text=True, env=env,
+                       timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
-    return json.loads(p.stdout.strip().splitlines()[-1])["grow_mib"]
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    return r["kept_mib"], r["full_mib"]
 
 
 def test_memory_scales_with_kept_dofs_not_model_size():
-    """200 dofs × 200,000 samples: the stored modal displacement alone is 200 × 2e5 × 8 B =
-    305 MiB; keeping 2 dofs needs their 2 × 2e5 × 8 B = 3 MiB plus chunk buffers (~25 MiB)."""
-    nt = 200_000
-    kept = _grow(200, nt, "two")
-    full = _grow(200, nt, "all")
-    assert kept < 50 and full > 150, (kept, full)  # 0 and 241 MiB of growth when written
+    """200 dofs × 150,000 samples, peak RSS in a subprocess: keeping 2 dofs needs their
+    2 × 1.5e5 × 8 B = 2.3 MiB plus two chunk buffers (2 × 200 × 16,385 × 8 B = 50 MiB); keeping all stores the modal
+    displacement, 200 × 1.5e5 × 8 B = 229 MiB.  (9 and 229 MiB when written.)"""
+    _grow(20, 300)  # compile the kernels into numba's disk cache first, so that the measured
+    # child loads them (a compile's own memory peak would mask the growth)
+    kept, full = _grow(200, 150_000)
+    assert kept < 90 and full > 150, (kept, full)

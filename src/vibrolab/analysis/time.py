@@ -280,7 +280,7 @@ class LinearSolver:
         return self._result(t, phys, derived, "exact-" + self.path)
 
     def _result(self, t, phys, derived, method):
-        for a in list(phys.values()) + list(derived.values()):
+        for a in list(phys.values()) + (list(derived.values()) if isinstance(derived, dict) else []):
             if isinstance(a, Deferred):  # checked on the modal state by _solve_modal
                 continue
             if a is not None and not np.all(np.isfinite(a[..., -1])):
@@ -385,8 +385,7 @@ class LinearSolver:
         if not (np.all(np.isfinite(mx[:, -1])) and (not need_v or np.all(np.isfinite(mv[:, -1])))):
             raise SignalError("the response overflowed (an unstable system or a non-physical input)")
         forms = ModalForms(self, loads, mx, mv, vs, (Aa, Ab, Ea, Eb), (P.T if tmajor else P) if use_p else None)
-        states = [("rq", mx)] + [("rv", mv)] * need_v + ([("ra", forms.modal_acceleration())]
-                                                         if rows_a else [])
+        states = [("rq", mx)] + [("rv", mv)] * need_v + ([("ra", forms.modal_acceleration)] if rows_a else [])
         derived = _row_outputs(rows, n, nt, states, loads, len(self.system.bases), phi)
         phys = {q: forms.deferred(q) for q in QUANTITIES if q in want}
         return phys, derived
@@ -447,6 +446,8 @@ class LinearSolver:
             a = b
         Q = np.ascontiguousarray(Z[:, :n].T)
         V = np.ascontiguousarray(Z[:, n:].T)
+        if not (np.all(np.isfinite(Q[:, -1])) and np.all(np.isfinite(V[:, -1]))):  # derived outputs are lazy
+            raise SignalError("the response overflowed (an unstable system or a non-physical input)")
         F = np.empty((n, nt))
         if nsig:
             F[:, :-1] = Fa @ S[:, :-1] + Fb @ S[:, 1:]
@@ -459,22 +460,32 @@ class LinearSolver:
         return phys, derived
 
 
-def _row_outputs(rows, n, nt, states, loads, nb, phi=None) -> dict:
+def _row_outputs(rows, n, nt, states, loads, nb, phi=None):
     """Derived outputs y = R_q q + R_v q' + R_a q'' + R_u u + R_w u' (``states`` in modal
-    coordinates when ``phi`` is given: R φ η)."""
+    coordinates when ``phi`` is given: R φ η), each formed on first access
+    (:class:`~vibrolab.analysis.time_response.LazyOutputs`).  A state may be a callable
+    (the modal acceleration), called only when an output needs it."""
     if not rows:
         return {}
-    Y = np.zeros((len(rows), nt))
-    for attr, arr in states:
-        R = stack(rows, attr, n)
-        if R is not None:
-            Y += ((R @ phi) @ arr) if phi is not None else R @ arr
-    if nb:
-        for attr, arr in (("ru", loads.base_u), ("rw", loads.base_v)):
-            R = stack(rows, attr, nb)
-            if R is not None:
-                Y += R @ arr
-    return {r.name: Y[i] for i, r in enumerate(rows)}
+    from .time_response import LazyOutputs
+
+    states = dict(states)
+    maps = {attr: stack(rows, attr, n) for attr in states}
+    base = {attr: (stack(rows, attr, nb), arr) for attr, arr in (("ru", loads.base_u), ("rw", loads.base_v))} if nb else {}
+
+    def compute(i):
+        y = np.zeros(nt)
+        for attr, R in maps.items():
+            if R is not None and np.any(R[i]):
+                arr = states[attr]() if callable(states[attr]) else states[attr]
+                r = R[i] @ phi if phi is not None else R[i]
+                y += r @ arr
+        for R, arr in base.values():
+            if R is not None and np.any(R[i]):
+                y += R[i] @ arr
+        return y
+
+    return LazyOutputs([r.name for r in rows], compute)
 
 
 # ---------------------------------------------------------------------------- reference

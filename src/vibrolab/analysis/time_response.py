@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,6 +20,39 @@ class Deferred:
     def __init__(self, full, rows):
         self.full = full
         self.rows = rows
+
+
+class LazyOutputs(Mapping):
+    """Derived outputs (element forces, deformations, point motions, transmitted forces) that
+    are formed one by one on first access and then kept: ``compute(i)`` gives output ``i`` as
+    an (n_time,) array.  Reading one element force costs one row, not every output.  Pickles
+    (and compares) as the plain dict of every output."""
+
+    def __init__(self, names, compute):
+        self._index = {n: i for i, n in enumerate(names)}
+        self._compute = compute
+        self._done = {}
+
+    def __getitem__(self, name):
+        if name not in self._done:
+            self._done[name] = self._compute(self._index[name])  # KeyError for an unknown name
+        return self._done[name]
+
+    def __iter__(self):
+        return iter(self._index)
+
+    def __len__(self):
+        return len(self._index)
+
+    def formed(self) -> tuple:
+        """The outputs formed so far."""
+        return tuple(self._done)
+
+    def __reduce__(self):
+        return dict, (dict(self.items()),)
+
+    def __repr__(self):
+        return f"LazyOutputs({list(self._index)}, formed={list(self._done)})"
 
 
 @dataclass(frozen=True)
@@ -84,7 +118,8 @@ class TimeResponse:
         return tuple(q for q in QUANTITIES if self.__dict__[q] is not None and not isinstance(self.__dict__[q], Deferred))
 
     def __getstate__(self):
-        return {k: (getattr(self, k) if k in QUANTITIES else v) for k, v in self.__dict__.items()}
+        return {k: (getattr(self, k) if k in QUANTITIES else dict(v) if k == "outputs" else v)
+                for k, v in self.__dict__.items()}
 
     def __setstate__(self, state):
         self.__dict__.update(state)
