@@ -68,34 +68,41 @@ solver = LinearSolver(s, 1e-3, warn=False)
 def peak():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
+
+def now():  # current resident set (MiB), Linux
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * resource.getpagesize() / 2**20
+
 w = LinearSolver(chain(n), 1e-3, warn=False)  # load the compiled kernels first
 w.solve(forces={{"m%d" % n: f[:300]}}, time=t[:300], quantities=("displacement",), dofs=["m1"])
 w.solve(forces={{"m%d" % n: f[:300]}}, time=t[:300], quantities=("displacement",)).dof_response(["m1"])
-p0 = peak()
-r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",), dofs=["m1", "m%d" % n])
-p1 = peak()  # kept: 2 rows
-r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",))
-d = r.dof_response(["m1"])
-p2 = peak()  # everything: the modal displacement (n × nt) is stored
-print(json.dumps({{"kept_mib": p1 - p0, "full_mib": p2 - p1}}))
+p0, c0 = peak(), now()
+if sys.argv[3] == "kept":
+    r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",), dofs=["m1", "m%d" % n])
+else:  # everything: the modal displacement (n × nt) is stored
+    r = solver.solve(forces={{"m%d" % n: f}}, time=t, quantities=("displacement",))
+    r.dof_response(["m1"])
+print(json.dumps({{"peak_mib": peak() - p0, "held_mib": now() - c0}}))
 """
 
 
-def _grow(n, nt):
+def _grow(n, nt, keep):
     code = CHILD.format(tests=os.path.dirname(os.path.abspath(__file__)))
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
-    p = subprocess.run([sys.executable, "-c", code, str(n), str(nt)], capture_output=True, text=True, env=env,
+    p = subprocess.run([sys.executable, "-c", code, str(n), str(nt), keep], capture_output=True, text=True, env=env,
                        timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
-    r = json.loads(p.stdout.strip().splitlines()[-1])
-    return r["kept_mib"], r["full_mib"]
+    return json.loads(p.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="reads the resident set from /proc (Linux)")
 def test_memory_scales_with_kept_dofs_not_model_size():
-    """200 dofs × 150,000 samples, peak RSS in a subprocess: keeping 2 dofs needs their
-    2 × 1.5e5 × 8 B = 2.3 MiB plus two chunk buffers (2 × 200 × 16,385 × 8 B = 50 MiB); keeping all stores the modal
-    displacement, 200 × 1.5e5 × 8 B = 229 MiB.  (9 and 229 MiB when written.)"""
-    _grow(20, 300)  # compile the kernels into numba's disk cache first, so that the measured
-    # child loads them (a compile's own memory peak would mask the growth)
-    kept, full = _grow(200, 150_000)
-    assert kept < 90 and full > 150, (kept, full)
+    """200 dofs × 150,000 samples, one subprocess per case, after a warm-up solve: keeping 2
+    dofs, the peak RSS grows by at most their 2 × 1.5e5 × 8 B = 2.3 MiB plus two chunk buffers
+    (2 × 200 × 16,385 × 8 B = 50 MiB); keeping all, the resident set holds the modal
+    displacement, 200 × 1.5e5 × 8 B = 229 MiB (the peak can hide part of it behind the
+    warm-up's, so the held memory is what is compared)."""
+    _grow(20, 300, "kept")  # compile the kernels into numba's disk cache first
+    kept, full = _grow(200, 150_000, "kept"), _grow(200, 150_000, "full")
+    assert kept["peak_mib"] < 90 and kept["held_mib"] < 90, kept  # 9 and 53 MiB when written
+    assert full["held_mib"] > 200 and full["held_mib"] - kept["held_mib"] > 150, full  # 232 MiB
