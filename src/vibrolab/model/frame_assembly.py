@@ -19,7 +19,7 @@ def _mesh(frame):
     groups = []
     for b in frame.beams:
         if b.n_elements == 1:  # the common case of big frames: no interior nodes
-            groups.append((b, np.array([index[b.start]]), np.array([index[b.end]])))
+            groups.append((b, [index[b.start]], [index[b.end]]))  # lists: no array per beam
             continue
         p0, p1 = frame.nodes[b.start], frame.nodes[b.end]
         inner = [f"{b.name}.{i}" for i in range(1, b.n_elements)]
@@ -96,7 +96,8 @@ def assemble_frame(frame) -> System:
     kb = _base_stiffness(frame, labels, free_index, a, c, ke, bases, n)
     alpha, beta = frame.rayleigh
     if alpha or beta:
-        C = C + alpha * M + beta * K
+        C = (C if C.nnz else None, alpha * M if alpha else None, beta * K if beta else None)
+        C = sum(x for x in C if x is not None)
     kinds = ["rotation" if d.rsplit(".", 1)[1] in ROTATIONS else "translation" for d in dofs]
     sections = {}  # one dict per distinct section object
     for b in frame.beams:
@@ -120,21 +121,41 @@ def _grouped_element_matrices(frame, groups, pos):
     by_kind = {}
     for b, a, c in groups:
         by_kind.setdefault((b.theory, b.mass), []).append((b, a, c))
+    from itertools import chain
+
     for (theory, mass), items in by_kind.items():
-        a = np.concatenate([x[1] for x in items])
-        c = np.concatenate([x[2] for x in items])
+        count = [len(x[1]) for x in items]
+        a = np.fromiter(chain.from_iterable(x[1] for x in items), dtype=np.int64, count=sum(count))
+        c = np.fromiter(chain.from_iterable(x[2] for x in items), dtype=np.int64, count=sum(count))
         table = np.array([(b.section.area, b.youngs_modulus, b.density, b.shear_modulus, b.section.shear_coefficient,
                            b.section.second_moment, b.section.second_moment_y, b.section.torsion_constant,
                            *b.orientation) for b, _, _ in items], dtype=float)
-        table = np.repeat(table, [len(x[1]) for x in items], axis=0)  # one row per element
-        common = dict(area=table[:, 0], youngs_modulus=table[:, 1], density=table[:, 2], shear_modulus=table[:, 3],
-                      shear_coefficient=table[:, 4], theory=theory, mass=mass)
+        table = np.repeat(table, count, axis=0)  # one row per element
+        # an element's matrices depend on its properties and on end − start only: regular
+        # meshes repeat a few distinct elements (a uniform beam: one), so each distinct row is
+        # computed once and scattered by index
+        key = np.column_stack([table, pos[c] - pos[a]])
+        key, inv = _unique_rows(key)
+        d = key[:, table.shape[1]:]
+        common = dict(area=key[:, 0], youngs_modulus=key[:, 1], density=key[:, 2], shear_modulus=key[:, 3],
+                      shear_coefficient=key[:, 4], theory=theory, mass=mass)
         if frame.dimension == 2:
-            ke, me = plane_frame_matrices(pos[a], pos[c], second_moment=table[:, 5], **common)
+            ke, me = plane_frame_matrices(np.zeros_like(d), d, second_moment=key[:, 5], **common)
         else:
-            ke, me = space_frame_matrices(pos[a], pos[c], second_moment_y=table[:, 6], second_moment_z=table[:, 5],
-                                          torsion_constant=table[:, 7], orientation=table[:, 8:11], **common)
-        yield ke, me, a, c
+            ke, me = space_frame_matrices(np.zeros_like(d), d, second_moment_y=key[:, 6], second_moment_z=key[:, 5],
+                                          torsion_constant=key[:, 7], orientation=key[:, 8:11], **common)
+        yield ke[inv], me[inv], a, c
+
+
+def _unique_rows(x):
+    """(distinct rows, index of each row's distinct row): a lexicographic sort of the columns
+    (much faster than ``np.unique(axis=0)``, which sorts rows as opaque bytes)."""
+    order = np.lexsort(x.T[::-1])
+    xs = x[order]
+    new = np.r_[True, np.any(xs[1:] != xs[:-1], axis=1)]
+    inv = np.empty(len(x), dtype=np.int64)
+    inv[order] = np.cumsum(new) - 1
+    return xs[new], inv
 
 
 def _element_matrices(frame, b, p0, p1):
@@ -160,7 +181,8 @@ def _point_parts(frame, K, M, dofs):
             lab = f"{node}.{d}"
             if lab in index:
                 dm[index[lab]] += rot if d in ROTATIONS else mass
-    M = M + sp.diags(dm)
+    if np.any(dm):
+        M = M + sp.diags(dm)
     parts = {"spring": [], "damper": []}
     for kind, items in (("spring", frame.springs), ("damper", frame.dampers)):
         for dof, to, value in items:
@@ -182,7 +204,8 @@ def _point_parts(frame, K, M, dofs):
         c = np.concatenate([np.tile(z, len(z)) for z, _ in items])
         return sp.coo_matrix((np.concatenate([v.ravel() for _, v in items]), (r, c)), shape=(n, n)).tocsr()
 
-    return K + scatter(parts["spring"]), M, scatter(parts["damper"])
+    K = K + scatter(parts["spring"]) if parts["spring"] else K
+    return K, M, scatter(parts["damper"])
 
 
 def _base_stiffness(frame, labels, free_index, a, c, ke, bases, n):
