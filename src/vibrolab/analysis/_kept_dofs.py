@@ -22,6 +22,17 @@ from .time_response import QUANTITIES, TimeResponse
 CHUNK = 16_384
 
 
+def dof_indices(system, names, field: str):
+    """(labels tuple, index array) of dof labels ``names`` (one label or a list) of ``system``."""
+    names = (names,) if isinstance(names, str) else tuple(str(d) for d in names)
+    index = {d: i for i, d in enumerate(system.dofs)}
+    unknown = [d for d in names if d not in index]
+    if unknown or not names:
+        raise ModelError(f"{field}: unknown dof {unknown[0] if unknown else None!r}; model {system.name!r} has "
+                         f"{list(system.dofs)[:8]}{' …' if system.n_dof > 8 else ''}")
+    return names, np.array([index[d] for d in names], dtype=int)
+
+
 def run_kept(solver, t, inputs, quantities, dofs) -> TimeResponse:
     """``LinearSolver._run`` keeping only ``dofs``: chunked on the modal path; the state-space
     path forms everything and selects the rows (its memory is not bounded)."""
@@ -29,13 +40,7 @@ def run_kept(solver, t, inputs, quantities, dofs) -> TimeResponse:
         if q not in QUANTITIES:
             raise SignalError(f"quantities: unknown {q!r}; choose from {QUANTITIES}")
     s = solver.system
-    dofs = (dofs,) if isinstance(dofs, str) else tuple(str(d) for d in dofs)
-    index = {d: i for i, d in enumerate(s.dofs)}
-    unknown = [d for d in dofs if d not in index]
-    if unknown or not dofs:
-        raise ModelError(f"dofs: unknown dof {unknown[0] if unknown else None!r}; model {s.name!r} has "
-                         f"{list(s.dofs)[:8]}{' …' if s.n_dof > 8 else ''}")
-    keep = np.array([index[d] for d in dofs], dtype=int)
+    dofs, keep = dof_indices(s, dofs, "dofs")
     loads = build_loads(s, t, solver.dt, solver.hold, **inputs)
     if solver.path == "modal":
         phys, derived = solve_kept(solver, t, loads, quantities, keep)

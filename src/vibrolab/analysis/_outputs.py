@@ -164,3 +164,31 @@ def stack(rows, attr: str, width: int) -> np.ndarray | None:
         if v is not None:
             out[i] = v
     return out
+
+
+def row_outputs(rows, n, nt, states, loads, nb, phi=None):
+    """Derived outputs y = R_q q + R_v q' + R_a q'' + R_u u + R_w u' (``states`` in modal
+    coordinates when ``phi`` is given: R φ η), each formed on first access
+    (:class:`~vibrolab.analysis.time_response.LazyOutputs`).  A state may be a callable
+    (the modal acceleration), called only when an output needs it."""
+    if not rows:
+        return {}
+    from .time_response import LazyOutputs
+
+    states = dict(states)
+    maps = {attr: stack(rows, attr, n) for attr in states}
+    base = {attr: (stack(rows, attr, nb), arr) for attr, arr in (("ru", loads.base_u), ("rw", loads.base_v))} if nb else {}
+
+    def compute(i):
+        y = np.zeros(nt)
+        for attr, R in maps.items():
+            if R is not None and np.any(R[i]):
+                arr = states[attr]() if callable(states[attr]) else states[attr]
+                r = R[i] @ phi if phi is not None else R[i]
+                y += r @ arr
+        for R, arr in base.values():
+            if R is not None and np.any(R[i]):
+                y += R[i] @ arr
+        return y
+
+    return LazyOutputs([r.name for r in rows], compute)

@@ -18,7 +18,7 @@ import numpy as np
 from ..exceptions import ModelError
 from ..validation import require_int
 
-__all__ = ["ModalBasis", "modal_basis"]
+__all__ = ["ModalBasis", "modal_basis", "resolve_basis"]
 
 
 @dataclass(frozen=True)
@@ -49,8 +49,6 @@ class ModalBasis:
 
     def static_solve(self, B) -> np.ndarray:
         """K⁻¹ B (B: (n_dof,) or (n_dof, m)), from the eigen-solver's factor when it kept one."""
-        from .truncated_frf import _static_solve
-
         B = np.asarray(B, dtype=float)
         if np.any(self.omega2 <= 0):
             raise ModelError("static_correction: the model has a rigid-body mode (singular stiffness)")
@@ -68,6 +66,25 @@ class ModalBasis:
         B = np.asarray(B, dtype=float)
         RP = np.asarray(rows @ self.shapes)
         return np.asarray(rows @ self.static_solve(B)) - RP @ ((self.shapes.T @ B) / self.omega2[:, None])
+
+
+def _static_solve(K, B):
+    """K⁻¹ B for dense or sparse K (a singular K raises ModelError)."""
+    import scipy.linalg as sla
+    import scipy.sparse as sp
+
+    try:
+        if sp.issparse(K):
+            from scipy.sparse.linalg import splu
+
+            X = splu(sp.csc_matrix(K)).solve(np.asarray(B, dtype=float))
+        else:
+            X = sla.solve(np.asarray(K, dtype=float), B, assume_a="sym")
+    except (np.linalg.LinAlgError, RuntimeError) as exc:
+        raise ModelError(f"static_correction: the stiffness matrix is singular (a rigid-body mode?): {exc}") from None
+    if not np.all(np.isfinite(X)):
+        raise ModelError("static_correction: the stiffness matrix is singular (a rigid-body mode?)")
+    return X
 
 
 def modal_basis(system, n_modes, *, method: str = "auto") -> ModalBasis:
@@ -91,6 +108,21 @@ def modal_basis(system, n_modes, *, method: str = "auto") -> ModalBasis:
     w2 = np.asarray(w2, dtype=float)
     d, proportional = _retained_damping(system, phi)
     return ModalBasis(system, w2, phi, d, proportional, chosen, solve)
+
+
+def resolve_basis(system, n_modes, basis, what: str) -> ModalBasis:
+    """``basis`` checked against ``system`` (or computed from ``n_modes``), with proportional
+    damping required for ``what``."""
+    from ..exceptions import ParameterError
+
+    if basis is None:
+        if n_modes is None:
+            raise ParameterError("n_modes: required (the number of modes kept) unless a basis is given")
+        basis = modal_basis(system, n_modes)
+    elif basis.system is not system:
+        raise ParameterError("basis: computed for another model; build it from this system")
+    basis.require_proportional(what)
+    return basis
 
 
 def _retained_damping(system, phi):

@@ -24,25 +24,6 @@ from ..exceptions import ModelError, ParameterError
 from .frequency import QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs, _unit
 
 
-def _static_solve(K, B):
-    """K⁻¹ B for dense or sparse K (a singular K raises ModelError)."""
-    import scipy.linalg as sla
-    import scipy.sparse as sp
-
-    try:
-        if sp.issparse(K):
-            from scipy.sparse.linalg import splu
-
-            X = splu(sp.csc_matrix(K)).solve(np.asarray(B, dtype=float))
-        else:
-            X = sla.solve(np.asarray(K, dtype=float), B, assume_a="sym")
-    except (np.linalg.LinAlgError, RuntimeError) as exc:
-        raise ModelError(f"static_correction: the stiffness matrix is singular (a rigid-body mode?): {exc}") from None
-    if not np.all(np.isfinite(X)):
-        raise ModelError("static_correction: the stiffness matrix is singular (a rigid-body mode?)")
-    return X
-
-
 def truncated_frequency_response(system, frequency_hz, *, n_modes=None, inputs=None, outputs=None,
                                  quantity: str = "receptance", static_correction: bool = True,
                                  basis=None) -> FrequencyResponse:
@@ -118,15 +99,9 @@ def truncated_frequency_response(system, frequency_hz, *, n_modes=None, inputs=N
     """
     if quantity not in QUANTITIES:
         raise ParameterError(f"quantity must be one of {list(QUANTITIES)}, got {quantity!r}")
-    if basis is None:
-        if n_modes is None:
-            raise ParameterError("n_modes: required (the number of modes kept) unless a basis is given")
-        from .modal_basis import modal_basis
+    from .modal_basis import resolve_basis
 
-        basis = modal_basis(system, n_modes)
-    elif basis.system is not system:
-        raise ParameterError("basis: computed for another model; build it from this system")
-    basis.require_proportional("truncated FRF")
+    basis = resolve_basis(system, n_modes, basis, "truncated FRF")
     f = _frequencies(frequency_hz)
     inputs = _names(inputs, system.dofs)
     outputs = _names(outputs, system.dofs)

@@ -49,7 +49,8 @@ def truncated_time_response(system, time, *, forces, outputs, n_modes=None, basi
     axis ``time`` (s), from the lowest ``n_modes`` modes (or a precomputed ``basis``, see
     :func:`~vibrolab.analysis.modal_basis.modal_basis`).  Zero initial state.  Returns a
     :class:`TimeResponse` whose dofs are the outputs; see the module docstring."""
-    from .modal_basis import modal_basis
+    from ._kept_dofs import dof_indices
+    from .modal_basis import resolve_basis
     from .time import LinearSolver
     from ..model.system import System
 
@@ -57,20 +58,8 @@ def truncated_time_response(system, time, *, forces, outputs, n_modes=None, basi
     for q in quantities:
         if q not in QUANTITIES:
             raise ParameterError(f"quantities: unknown {q!r}; choose from {QUANTITIES}")
-    if basis is None:
-        if n_modes is None:
-            raise ParameterError("n_modes: required (the number of modes kept) unless a basis is given")
-        basis = modal_basis(system, n_modes)
-    elif basis.system is not system:
-        raise ParameterError("basis: computed for another model; build it from this system")
-    basis.require_proportional("truncated time response")
-    outputs = (outputs,) if isinstance(outputs, str) else tuple(outputs)
-    index = {d: i for i, d in enumerate(system.dofs)}
-    unknown = [o for o in outputs if o not in index]
-    if unknown or not outputs:
-        raise ModelError(f"outputs: unknown dof {unknown[0] if unknown else None!r} (give dof labels of model "
-                         f"{system.name!r})")
-    out_idx = np.array([index[o] for o in outputs], dtype=int)
+    basis = resolve_basis(system, n_modes, basis, "truncated time response")
+    outputs, out_idx = dof_indices(system, outputs, "outputs")
     in_idx, F = _force_matrix(system, forces, t)
     N = basis.n_modes
     modal = System.from_matrices(np.eye(N), np.diag(basis.omega2), np.diag(basis.damping),

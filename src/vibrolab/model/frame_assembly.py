@@ -62,8 +62,6 @@ def _block_assemble(a, c, matrices, n_nodes, nd):
 
 def assemble_frame(frame) -> System:
     """Sparse M, K (and C, K_b, C_b for supports that follow a base) of ``frame``."""
-    import scipy.sparse as sp
-
     if not frame.beams:
         raise ModelError(frame._ctx("frame has no beams"))
     from ..validation import require_size
