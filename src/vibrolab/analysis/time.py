@@ -46,7 +46,7 @@ from ..validation import require_int
 from . import _inputs
 from ._inputs import build_loads, check_hold, check_time, end_weights
 from ._modal_forms import ModalForms, eom_operator
-from ._outputs import output_rows, stack
+from ._outputs import output_rows, row_outputs as _row_outputs
 from .time_response import QUANTITIES, Deferred
 
 #: dt > T_min / COARSE_FACTOR triggers the coarse-step warning.
@@ -282,20 +282,28 @@ class LinearSolver:
 
     # -------------------------------------------------------------- solve
     def solve(self, forces=None, base=None, initial_displacement=None, initial_velocity=None, n_steps=None, *,
-              t0=0.0, time=None, quantities=QUANTITIES, progress=None) -> TimeResponse:
+              t0=0.0, time=None, quantities=QUANTITIES, progress=None, dofs=None) -> TimeResponse:
         """Response to one load.  The time axis is ``t0 + dt·arange(n_steps + 1)``, or the
-        length of the input arrays, or ``time`` (uniform with this solver's dt)."""
+        length of the input arrays, or ``time`` (uniform with this solver's dt).  ``dofs``
+        keeps only those dofs: on the modal path the memory is then O(len(dofs) · n_time),
+        not O(n_modes · n_time) (``_kept_dofs``); the result's ``dofs`` are those."""
         if time is not None:
             t, dt = check_time(time)
             if abs(dt - self.dt) > 1e-9 * self.dt:
                 raise SignalError(f"time: step {dt:g} s differs from the solver's dt = {self.dt:g} s")
         else:
             t = self._time_axis(self._array_length(forces, base), n_steps, float(t0))
-        return self._run(t, forces, base, initial_displacement, initial_velocity, quantities, progress)
+        return self._run(t, forces, base, initial_displacement, initial_velocity, quantities, progress, dofs)
 
-    def _run(self, t, forces, base, initial_displacement, initial_velocity, quantities=QUANTITIES, progress=None):
+    def _run(self, t, forces, base, initial_displacement, initial_velocity, quantities=QUANTITIES, progress=None,
+             dofs=None):
         """Solve on an already validated uniform time axis ``t``."""
         quantities = tuple(quantities)
+        if dofs is not None:
+            from ._kept_dofs import run_kept
+
+            return run_kept(self, t, dict(forces=forces, base=base, initial_displacement=initial_displacement,
+                                          initial_velocity=initial_velocity), quantities, dofs)
         for q in quantities:
             if q not in QUANTITIES:
                 raise SignalError(f"quantities: unknown {q!r}; choose from {QUANTITIES}")
@@ -308,7 +316,7 @@ class LinearSolver:
         return self._result(t, phys, derived, "exact-" + self.path)
 
     def _result(self, t, phys, derived, method):
-        for a in list(phys.values()) + list(derived.values()):
+        for a in list(phys.values()) + (list(derived.values()) if isinstance(derived, dict) else []):
             if isinstance(a, Deferred):  # checked on the modal state by _solve_modal
                 continue
             if a is not None and not np.all(np.isfinite(a[..., -1])):
@@ -345,6 +353,21 @@ class LinearSolver:
             Eb[i] += pb * (be @ w)
         return Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb
 
+    def _modal_inputs(self, loads, tmajor):
+        """Kernel inputs of one load: per-signal rows, modal force array P and its rule, η0, η'0."""
+        phi = self._phi
+        nm = phi.shape[1]
+        p00, p01, p10, p11, Gx, Gv = self._coef
+        sig = self._signal_rows(loads, nm, lambda b: phi.T @ b, Gx, Gv)
+        if loads.full_force is not None:
+            P = loads.full_force.T @ phi if tmajor else phi.T @ loads.full_force  # modal forces
+            fa, fb = loads.full_rule
+            full = (fa @ Gx, fb @ Gx, fa @ Gv, fb @ Gv, np.full(nm, fa[0]), np.full(nm, fb[0]))
+        else:
+            P = np.zeros((0, nm)) if tmajor else np.zeros((nm, 0))
+            full = (np.zeros(nm),) * 6
+        return sig, P, full, phi.T @ (self._M @ loads.q0), phi.T @ (self._M @ loads.v0)
+
     def _solve_modal(self, t, loads, quantities, progress):
         from ._recurrence import get_kernels
 
@@ -355,18 +378,8 @@ class LinearSolver:
         tmajor = nm >= TIME_OUTER_FROM  # many modes: time outer, modes inner (SIMD across modes)
         kernel = kernel_t if tmajor else kernel_m
         p00, p01, p10, p11, Gx, Gv = self._coef
-        Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb = self._signal_rows(loads, nm, lambda b: phi.T @ b, Gx, Gv)
-        if loads.full_force is not None:
-            P = loads.full_force.T @ phi if tmajor else phi.T @ loads.full_force  # modal forces
-            fa, fb = loads.full_rule
-            dxa, dxb, dva, dvb = fa @ Gx, fb @ Gx, fa @ Gv, fb @ Gv
-            daa, dab = np.full(nm, fa[0]), np.full(nm, fb[0])
-        else:
-            P = np.zeros((0, nm)) if tmajor else np.zeros((nm, 0))
-            dxa = dxb = dva = dvb = daa = dab = np.zeros(nm)
+        (Xa, Xb, Va, Vb, Aa, Ab, Ea, Eb), P, (dxa, dxb, dva, dvb, daa, dab), x0, v0 = self._modal_inputs(loads, tmajor)
         use_p = loads.full_force is not None
-        x0 = phi.T @ (self._M @ loads.q0)
-        v0 = phi.T @ (self._M @ loads.v0)
         rows = self.rows
         want = set(quantities)
         # η'' is formed afterwards from the modal equations of motion (``_modal_forms``), which
@@ -408,8 +421,7 @@ class LinearSolver:
         if not (np.all(np.isfinite(mx[:, -1])) and (not need_v or np.all(np.isfinite(mv[:, -1])))):
             raise SignalError("the response overflowed (an unstable system or a non-physical input)")
         forms = ModalForms(self, loads, mx, mv, vs, (Aa, Ab, Ea, Eb), (P.T if tmajor else P) if use_p else None)
-        states = [("rq", mx)] + [("rv", mv)] * need_v + ([("ra", forms.modal_acceleration())]
-                                                         if rows_a else [])
+        states = [("rq", mx)] + [("rv", mv)] * need_v + ([("ra", forms.modal_acceleration)] if rows_a else [])
         derived = _row_outputs(rows, n, nt, states, loads, len(self.system.bases), phi)
         phys = {q: forms.deferred(q) for q in QUANTITIES if q in want}
         return phys, derived
@@ -470,6 +482,8 @@ class LinearSolver:
             a = b
         Q = np.ascontiguousarray(Z[:, :n].T)
         V = np.ascontiguousarray(Z[:, n:].T)
+        if not (np.all(np.isfinite(Q[:, -1])) and np.all(np.isfinite(V[:, -1]))):  # derived outputs are lazy
+            raise SignalError("the response overflowed (an unstable system or a non-physical input)")
         F = np.empty((n, nt))
         if nsig:
             F[:, :-1] = Fa @ S[:, :-1] + Fb @ S[:, 1:]
@@ -480,24 +494,6 @@ class LinearSolver:
         phys = {q: arr for q, arr in (("displacement", Q), ("velocity", V), ("acceleration", Acc)) if q in quantities}
         derived = _row_outputs(self.rows, n, nt, (("rq", Q), ("rv", V), ("ra", Acc)), loads, len(self.system.bases))
         return phys, derived
-
-
-def _row_outputs(rows, n, nt, states, loads, nb, phi=None) -> dict:
-    """Derived outputs y = R_q q + R_v q' + R_a q'' + R_u u + R_w u' (``states`` in modal
-    coordinates when ``phi`` is given: R φ η)."""
-    if not rows:
-        return {}
-    Y = np.zeros((len(rows), nt))
-    for attr, arr in states:
-        R = stack(rows, attr, n)
-        if R is not None:
-            Y += ((R @ phi) @ arr) if phi is not None else R @ arr
-    if nb:
-        for attr, arr in (("ru", loads.base_u), ("rw", loads.base_v)):
-            R = stack(rows, attr, nb)
-            if R is not None:
-                Y += R @ arr
-    return {r.name: Y[i] for i, r in enumerate(rows)}
 
 
 # ---------------------------------------------------------------------------- reference
@@ -567,7 +563,7 @@ NONLINEAR_OPTIONS = ("rtol", "atol", "max_steps", "max_step")
 
 def simulate(system, time, *, forces=None, base=None, initial_displacement=None, initial_velocity=None,
              method="exact", outputs=None, hold="linear", nonlinear_elements=None, progress=None,
-             **options) -> TimeResponse:
+             dofs=None, **options) -> TimeResponse:
     """Time response of a linear system on a uniform time axis.
 
     Parameters
@@ -597,6 +593,9 @@ def simulate(system, time, *, forces=None, base=None, initial_displacement=None,
         Passed to :func:`simulate_nonlinear` when given.
     progress : callable, optional
         Called as ``progress(samples_done, n_time)`` while the response is computed.
+    dofs : sequence of str, optional
+        Dof labels to keep (exact linear methods): only those rows are returned, and on the
+        modal path the modal state is never stored whole (memory scales with the dofs kept).
     **options
         Passed to :func:`simulate_nonlinear` (``rtol``, ``atol``, ...).
 
@@ -657,7 +656,7 @@ def simulate(system, time, *, forces=None, base=None, initial_displacement=None,
     path = {"exact": "auto", "modal": "modal", "state-space": "state-space"}[method]
     solver = LinearSolver(system, dt, hold=hold, outputs=outputs, path=path, warn=False)
     _warn_coarse(solver.natural_frequencies**2, dt, stacklevel=3)
-    return solver._run(t, forces, base, initial_displacement, initial_velocity, progress=progress)
+    return solver._run(t, forces, base, initial_displacement, initial_velocity, progress=progress, dofs=dofs)
 
 
 __all__ = ["simulate", "LinearSolver", "TimeResponse", "reference_response"]
