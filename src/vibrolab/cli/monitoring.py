@@ -131,6 +131,9 @@ def _parse_band(text):
                  help="Sampling rate, e.g. '12 kHz'; overrides the file's.")
 @click.option("--band", default=None, help='Envelope band LOW:HIGH (Hz), e.g. "2000:4000"; default: kurtogram.')
 @click.option("--prewhiten", is_flag=True, help="Cepstrum pre-whitening before the envelope.")
+@click.option("--method", type=click.Choice(["auto", "envelope", "med", "cyclic"]), default="auto", show_default=True,
+              help="Bearing evidence: the envelope stages (auto, envelope), minimum-entropy deconvolution (med) or the "
+                   "cyclic spectral coherence (cyclic); med/cyclic are slower and opt-in.")
 @click.option("--units", default=None, help='Units of the recording ("g", "m/s^2") if the file does not say.')
 @click.option("--severity-class", default=None, help='Zone table entry, e.g. "iso_10816_1.class_II", "group2_rigid".')
 @quantity_option("--resolution", dimension="frequency", require_unit=True, default=None,
@@ -138,7 +141,8 @@ def _parse_band(text):
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--report", type=click.Path(dir_okay=False), default=None, help="Write a self-contained HTML report.")
 @click.option("--plot", type=click.Path(dir_okay=False), default=None, help="Write the spectra with fault markers as PNG.")
-def diagnose(file, machine_path, bearings, speed, channels, fs, band, prewhiten, units, severity_class, resolution, as_json, report, plot):
+def diagnose(file, machine_path, bearings, speed, channels, fs, band, prewhiten, method, units, severity_class, resolution, as_json,
+             report, plot):
     """Diagnose machine faults in the vibration recording FILE.
 
     The verdict is fault, no_fault or inconclusive; JSON `findings` holds named faults only,
@@ -152,7 +156,8 @@ def diagnose(file, machine_path, bearings, speed, channels, fs, band, prewhiten,
     if pairs:
         if len(pairs) != len(channels) or machine_path or bearings:
             raise ParameterError("--channel CHANNEL:BEARING: give every channel with its bearing, without --bearing/--machine")
-        return _diagnose_channels(file, pairs, speed, fs, band, prewhiten, units, severity_class, resolution, as_json, report, plot)
+        return _diagnose_channels(file, pairs, speed, fs, band, prewhiten, units, severity_class, resolution, as_json, report, plot,
+                                  method=method)
     if len(channels) > 1:
         raise ParameterError("--channel: several channels need their bearings, e.g. --channel DE:6205 --channel FE:6203")
     channel = channels[0] if channels else None
@@ -168,7 +173,7 @@ def diagnose(file, machine_path, bearings, speed, channels, fs, band, prewhiten,
         sig = read_signal(file, fs=fs)
         d = run_diagnose(
             sig, machine, channel=channel, speed_hz=speed, band_hz=_parse_band(band), prewhiten=prewhiten,
-            units=units, severity_class=severity_class, resolution_hz=resolution,
+            units=units, severity_class=severity_class, resolution_hz=resolution, method=method,
         )
         if plot or report:
             from ..plotting import save_figure
@@ -187,26 +192,28 @@ def diagnose(file, machine_path, bearings, speed, channels, fs, band, prewhiten,
     click.echo(d.summary())
 
 
-def _diagnose_channels(file, pairs, speed, fs, band, prewhiten, units, severity_class, resolution, as_json, report, plot):
+def _diagnose_channels(file, pairs, speed, fs, band, prewhiten, units, severity_class, resolution, as_json, report, plot, *,
+                       method="auto"):
     """``--channel DE:6205 --channel FE:6203``: one verdict, each channel with its own bearing."""
-    from ..exceptions import ParameterError
     from ..io.signals import read_signal
     from ..monitoring.multichannel import diagnose_channels, parse_channel_bearing
 
-    if report:
-        raise ParameterError("--report: write one report per channel (--channel DE --bearing 6205 --report …)")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         sig = read_signal(file, fs=fs)
         res = diagnose_channels(
             sig, [parse_channel_bearing(p, where="--channel") for p in pairs], speed_hz=speed, band_hz=_parse_band(band),
-            prewhiten=prewhiten, units=units, severity_class=severity_class, resolution_hz=resolution,
+            prewhiten=prewhiten, units=units, severity_class=severity_class, resolution_hz=resolution, method=method,
         )
         if plot:
             from ..io.atomic import atomic_path
 
             with atomic_path(plot, suffix=".png") as tmp:
                 res.plot().savefig(tmp, format="png", dpi=100)
+        if report:
+            from ..report.diagnosis_report import build_multichannel_report
+
+            build_multichannel_report(res).write_html(report)
     _echo_warnings(caught)
     if as_json:
         emit_json(res.to_dict())

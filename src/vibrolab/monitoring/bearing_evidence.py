@@ -44,7 +44,7 @@ from .faults import bearing_frequencies
 from .machine import Machine
 from .rules import RuleResult, RuleThresholds, bearing_rule, explain_bearing_findings, find_peak
 
-__all__ = ["EnvelopeViews", "BearingEvidence", "envelope_step", "first_stage", "bearing_step", "BEARING_FAULTS"]
+__all__ = ["EnvelopeViews", "BearingEvidence", "envelope_step", "first_stage", "bearing_step", "method_evidence", "BEARING_FAULTS"]
 
 BEARING_FAULTS = ("bearing_outer_race", "bearing_inner_race", "bearing_rolling_element", "bearing_cage")
 
@@ -321,3 +321,30 @@ def line_energy(view: EnvelopeSpectrum) -> float:
     if med <= 0:
         return 0.0
     return float(np.sum(a[a > 4 * med] ** 2) / np.sum(a**2))
+
+
+def method_evidence(method_view: EnvelopeSpectrum, primary_view: EnvelopeSpectrum, machine: Machine,
+                    shaft_speed_hz: float, th: RuleThresholds) -> BearingEvidence:
+    """Bearing evidence from an opt-in method's view (:mod:`.methods`), confirmed like the second stage.
+
+    The families are found and ranked in the method's view; a family it would name is named only
+    when the pre-whitened full-band squared envelope shows the same line as significant (snr ≥ 4,
+    :func:`_confirmed`), else it is a candidate.  Measured reason (docs/monitoring.md, "Opt-in
+    methods"): MED on CWRU 118 (a ball fault) turns the BPFO-like comb of one band into the
+    strongest family at 32–192 taps — a wrong part — while that line has snr 2.3 in the full band.
+    """
+    ev = bearing_step(EnvelopeViews(method_view), machine, shaft_speed_hz, th)
+    full = {(r.fault, r.component): r for r in _families(primary_view, machine, th, shaft_speed_hz)}
+    df = primary_view.resolution_hz
+    named, cands, dropped = [], list(ev.candidates), set()
+    for r in ev.named:
+        ref = full.get((r.fault, r.component))
+        if ref is not None and _confirmed(r, ref, df, th):
+            named.append(r)
+            continue
+        snr = ref.evidence["peaks"][0].snr if ref is not None and "peaks" in ref.evidence else 0.0
+        cands.append(_as_candidate(r, f"found in the {method_view.band_source} but not confirmed by the pre-whitened "
+                                      f"full-band envelope spectrum (the line there has snr {snr:.1f} < {th.significant_snr:g})"))
+        dropped.add((r.fault, r.component))
+    checked = tuple(replace(r, fired=False, confidence=0.0) if (r.fault, r.component) in dropped else r for r in ev.checked)
+    return BearingEvidence(checked, tuple(named), tuple(cands))

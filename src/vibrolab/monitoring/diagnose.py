@@ -35,6 +35,7 @@ from .steps import (
     nominal_speed,
     prepare_recording,
     refine_speed as refine_speed_step,
+    SpeedFix,
     severity_step,
     shaft_step,
     spectra,
@@ -88,6 +89,7 @@ class Diagnosis:
     candidates: tuple[RuleResult, ...] = ()
     reasons: tuple[str, ...] = ()
     second_envelope: EnvelopeSpectrum | None = field(default=None, repr=False)
+    method: str = "auto"  # the bearing-evidence method (``diagnose(method=...)``)
 
     def __post_init__(self):
         if not self.verdict:
@@ -137,6 +139,7 @@ class Diagnosis:
             "indicators_checked": [{"fault": r.fault, "component": r.component, "fired": r.fired, "indicator": r.indicator} for r in self.checked],
             "envelope": self.envelope.to_dict() if self.envelope else None,
             "second_envelope": self.second_envelope.to_dict() if self.second_envelope else None,
+            "method": self.method,
             "fault_frequencies": {"bearings": self.fault_frequencies.bearings, "gears": self.fault_frequencies.gears},
             "explanation": self.explanation(),
             "notes": list(self.notes),
@@ -202,6 +205,41 @@ def with_second_view(views, rec, sp, machine: Machine):
     return replace(views, secondary=second_view(rec.x, rec.fs, sp.rfft, top, keep), bands=band_views(rec.x, rec.fs, white, top, keep))
 
 
+def bearing_evidence_step(method: str, rec, sp, machine: Machine, shaft_hz: float, th: RuleThresholds, *,
+                          band_hz=None, prewhiten: bool = False):
+    """(envelope views, :class:`BearingEvidence`) by ``method`` — the envelope stages, or an opt-in method."""
+    if not machine.bearings:
+        return None, BearingEvidence((), (), ())
+    views = envelope_step(rec.x, rec.fs, sp.rfft, machine, band_hz=band_hz, prewhiten=prewhiten, second_opinion=False)
+    if method in ("med", "cyclic"):
+        from .bearing_evidence import method_evidence
+
+        mviews = method_views(method, rec, machine)
+        return mviews, method_evidence(mviews.primary, views.primary, machine, shaft_hz, th)
+    first = first_stage(views, machine, shaft_hz, th)
+    bear = bearing_step(views, machine, shaft_hz, th, first)
+    if band_hz is None and not bear.named:  # second stage: the kurtogram band, only when needed
+        views = with_second_view(views, rec, sp, machine)
+        bear = bearing_step(views, machine, shaft_hz, th, first)
+    return views, bear
+
+
+def method_views(method: str, rec, machine: Machine):
+    """The one view of an opt-in method (:mod:`.methods`), reaching the rules' highest line."""
+    from .bearing_evidence import EnvelopeViews
+    from .faults import bearing_frequencies
+    from .methods import cyclic_ees, med_view
+
+    top = max(max(bf.bpfi_hz + bf.shaft_hz, bf.bpfo_hz, bf.two_bsf_hz)
+              for bf in (bearing_frequencies(b, machine.shaft_speed_hz(b.shaft)) for b in machine.bearings))
+    keep = min(rec.fs / 2, max(6 * top, 500.0))  # 3 harmonics + sidebands of every family
+    if method == "med":
+        return EnvelopeViews(med_view(rec.x, rec.fs, keep)[0])
+    # carrier band: the whole band (measured: the kurtogram's band as carrier named CWRU 156, an
+    # outer race, as a cage fault — docs/monitoring.md, "Opt-in methods")
+    return EnvelopeViews(cyclic_ees(rec.x, rec.fs, keep))
+
+
 def _impulsive(views, bearing: BearingEvidence, th: RuleThresholds) -> str | None:
     k = envelope_kurtosis(views.secondary) if views is not None else None
     if k is not None and th.inconclusive_kurtosis <= k <= th.inconclusive_kurtosis_max and not bearing.named:
@@ -228,6 +266,7 @@ def diagnose(
     thresholds: RuleThresholds = RuleThresholds(),
     speed_profile_hz=None,
     order_tracking: bool | None = None,
+    method: str = "auto",
 ) -> Diagnosis:
     """Diagnose ``signal`` (a :class:`vibrolab.signal.record.Signal`, or a 1-D array with ``fs``).
 
@@ -240,7 +279,17 @@ def diagnose(
     resampled at constant shaft-angle steps (computed order tracking, :mod:`.order`) and
     analysed as if it ran at its mean speed.  ``order_tracking`` forces it on/off; by default it
     is on when the speed varies by more than 0.5 %.
+
+    ``method`` picks the bearing evidence: ``"auto"`` and ``"envelope"`` — the two envelope stages
+    (:mod:`.bearing_evidence`; ``auto`` would add an opt-in method as a further stage, but none
+    qualified on the developer data: docs/monitoring.md, "Opt-in methods"); ``"med"`` — the squared
+    envelope spectrum after minimum-entropy deconvolution; ``"cyclic"`` — the enhanced envelope
+    spectrum of the cyclic spectral coherence (:mod:`.methods`).
     """
+    from ..validation import require_choice
+    from .methods import METHODS
+
+    require_choice(method, "method", METHODS, where="diagnose")
     th = thresholds
     rec = prepare_recording(signal, fs=fs, channel=channel, units=units, machine=machine)
     machine = machine_for(machine, bearing, speed_hz)
@@ -249,25 +298,20 @@ def diagnose(
     notes = list(rec.notes) + list(speed.notes)
     check_record_length(rec, machine, speed.nominal_hz, resolution_hz)
     sp = spectra(rec, speed.nominal_hz, notes)
-    shaft_hz, speed_source, refined, speed_fix = speed.nominal_hz, speed.source, True, None
+    fix = SpeedFix(speed.nominal_hz, speed.source, True)
     if refine_speed and can_refine:
-        shaft_hz, speed_source, refined, speed_fix = refine_speed_step(sp, speed, th, notes)
+        fix = refine_speed_step(sp, speed, th, notes)
+    shaft_hz, speed_source, refined = fix.hz, fix.source, fix.refined
     machine = machine.with_speed(shaft_hz)
     ff = fault_frequencies(machine)
     sev = severity_step(rec, sp, machine, severity_class, notes)
-    views, bear = None, BearingEvidence((), (), ())
-    if machine.bearings:
-        views = envelope_step(rec.x, rec.fs, sp.rfft, machine, band_hz=band_hz, prewhiten=prewhiten, second_opinion=False)
-        first = first_stage(views, machine, shaft_hz, th)
-        bear = bearing_step(views, machine, shaft_hz, th, first)
-        if band_hz is None and not bear.named:  # second stage: the kurtogram band, only when needed
-            views = with_second_view(views, rec, sp, machine)
-            bear = bearing_step(views, machine, shaft_hz, th, first)
+    views, bear = bearing_evidence_step(method, rec, sp, machine, shaft_hz, th, band_hz=band_hz, prewhiten=prewhiten)
     others = shaft_step(sp, sev, machine, shaft_hz, th) + gear_step(sp, machine, ff, rec.fs, th, notes)
     v: Verdict = decide(
         bear.named, [r for r in others if r.fired], bear.candidates, fs_doubt=rec.fs_doubt,
-        kinematic_doubt=sp.kinematic_doubt, speed_doubt=speed.doubt or speed_fix, speed_refined=refined or not refine_speed,
-        impulsive=_impulsive(views, bear, th),
+        kinematic_doubt=sp.kinematic_doubt or (fix.doubt if fix.kind == "ambiguous" else None),
+        speed_doubt=speed.doubt or fix.doubt, speed_refined=refined or not refine_speed or fix.kind == "ambiguous",
+        speed_doubt_kind=fix.kind, impulsive=_impulsive(views, bear, th),
     )
     return Diagnosis(
         findings=v.findings, checked=tuple(bear.checked) + tuple(others), severity=sev.severity,
@@ -276,6 +320,6 @@ def diagnose(
         envelope=views.primary if views else None, channel=rec.channel, units=rec.unit, fs=rec.fs,
         duration_s=rec.x.size / rec.fs, source=rec.source, notes=tuple(notes), order_tracked=tracked,
         verdict=v.verdict, candidates=v.candidates, reasons=v.reasons,
-        second_envelope=views.secondary if views else None,
+        second_envelope=views.secondary if views else None, method=method,
     )
 

@@ -36,7 +36,7 @@ __all__ = [
     "Recording", "SpeedEstimate", "Spectra", "SeverityStep",
     "prepare_recording", "machine_for", "nominal_speed", "track_orders", "check_record_length",
     "spectra", "refine_speed", "severity_step", "shaft_step", "gear_step", "minimum_duration_s",
-    "kinematic_fit_warning",
+    "kinematic_fit_warning", "SpeedFix", "wide_speed_search",
 ]
 
 
@@ -151,6 +151,7 @@ class SpeedEstimate:
     source: str
     notes: tuple[str, ...] = ()
     doubt: str | None = None
+    file_hz: float | None = None  # the speed the recording itself stores, when it differs from the one used
 
 
 def _file_speed(meta: dict):
@@ -172,7 +173,7 @@ def nominal_speed(rec: Recording, machine: Machine, speed_hz: float | None, *, h
         if file_speed and abs(nominal / file_speed - 1) > 0.01:
             doubt = f"given speed {nominal:.4g} Hz differs from the {file_what} by {100 * (nominal / file_speed - 1):+.1f} %"
             _warn(doubt, notes)
-        return SpeedEstimate(nominal, "given", tuple(notes), doubt)
+        return SpeedEstimate(nominal, "given", tuple(notes), doubt, file_speed if doubt else None)
     if file_speed:
         return SpeedEstimate(check_speed(file_speed, f"{rec.source}: speed"), file_what)
     ref = machine.reference_speed_hz
@@ -302,36 +303,109 @@ def spectra(rec: Recording, speed_hz: float, notes: list) -> Spectra:
 
 
 # ----------------------------------------------------------------------------- 7. speed refinement
-def refine_speed(sp: Spectra, speed: SpeedEstimate, th: RuleThresholds, notes: list):
-    """(speed Hz, source text, refined?, doubt or None) from the 1× line.
+#: How far from the given/stored speed the 1× line is searched for at last (±20 %), and the
+#: evidence asked there: the line strong (snr ≥ strong_snr), a local maximum, and its comb — at
+#: least WIDE_MIN_COMB of its first 8 harmonics standing out (snr ≥ 6, ±0.3 %) and 2 more than any
+#: other strong line of the window explains.  Chosen on CWRU 105/130/144/209 given speeds
+#: −15 … +10 % off (comb 7–8/8 at the true 1×, ≤ 3/8 elsewhere in the window) and on the synthetic
+#: records (five shaft harmonics: comb 5/8); docs/monitoring.md, "Speed more than 5 % off".
+WIDE_SEARCH = 0.20
+WIDE_MIN_COMB = 4
+
+
+@dataclass(frozen=True)
+class SpeedFix:
+    """The refined speed, where it came from, and any doubt (``kind``: "", "corrected",
+    "corrected_wide" or "ambiguous")."""
+
+    hz: float
+    source: str
+    refined: bool
+    doubt: str | None = None
+    kind: str = ""
+
+
+def _local_max(a, j: int) -> bool:
+    return 0 < j < a.size - 1 and a[j] >= a[j - 1] and a[j] >= a[j + 1]
+
+
+def wide_speed_search(f, a, nominal_hz: float, th: RuleThresholds):
+    """(line Hz, comb count, ambiguous?) — the best-explained strong line within ±20 % of nominal, or None."""
+    df = float(f[1] - f[0])
+    i0, i1 = np.searchsorted(f, [nominal_hz * (1 - WIDE_SEARCH), nominal_hz * (1 + WIDE_SEARCH)])
+    seg = a[i0:i1]
+    if seg.size < 3:
+        return None
+    cands = []
+    for j in np.argsort(seg)[::-1][:12] + i0:  # the 12 largest bins of the window
+        if not _local_max(a, int(j)):
+            continue
+        p = find_peak(f, a, float(f[j]), tolerance=0.0, min_bins=1.0)
+        if p.snr < th.strong_snr:
+            continue
+        cands.append((_comb_count(f, a, p.found_hz), p.found_hz))
+    if not cands:
+        return None
+    cands.sort(reverse=True)
+    best_n, best_f = cands[0]
+    rivals = [n for n, fc in cands[1:] if abs(fc - best_f) > max(3 * df, 0.01 * best_f)]
+    ambiguous = best_n < WIDE_MIN_COMB or (bool(rivals) and max(rivals) > best_n - 2)
+    return best_f, best_n, ambiguous
+
+
+def refine_speed(sp: Spectra, speed: SpeedEstimate, th: RuleThresholds, notes: list) -> SpeedFix:
+    """The speed from the 1× line (:class:`SpeedFix`).
 
     Within ±2 % when it stands out (snr ≥ 6).  Failing that, a *strong* line (snr ≥ 12) within
     ±5 % is taken as the 1× with a warning and a doubt (the speed given or stored does not fit
     the record: without this a 3 % speed error moves every bearing line out of its ±2 % band and
-    a sideband can be named in place of the defect line).
+    a sideband can be named in place of the defect line).  Failing that, the ±20 % window is
+    searched for a strong line whose harmonic comb clearly explains the spectrum
+    (:func:`wide_speed_search`): taken with a larger doubt ("corrected_wide"); a strong comb that
+    is not clear ("ambiguous") leaves the speed unconfirmed and no bearing fault can be named.
     """
     f, a = sp.frequency_hz, sp.acceleration
     df = float(f[1] - f[0])
 
-    def interior(p, tol):  # a maximum at the edge of the window may be the skirt of a line outside it
-        j = int(round(p.found_hz / df))
-        return 0 < j < a.size - 1 and a[j] >= a[j - 1] and a[j] >= a[j + 1]
+    def interior(p):  # a maximum at the edge of the window may be the skirt of a line outside it
+        return _local_max(a, int(round(p.found_hz / df)))
 
     p1 = find_peak(f, a, speed.nominal_hz, tolerance=0.02, label="1x", significant_snr=th.significant_snr)
-    if p1.snr >= th.fundamental_snr and interior(p1, 0.02):
-        return p1.found_hz, speed.source + f", refined from the 1x line ({p1.deviation_percent:+.2f} %)", True, None
+    if p1.snr >= th.fundamental_snr and interior(p1):
+        return SpeedFix(p1.found_hz, speed.source + f", refined from the 1x line ({p1.deviation_percent:+.2f} %)", True)
     wide = find_peak(f, a, speed.nominal_hz, tolerance=0.05, label="1x", significant_snr=th.significant_snr)
-    if wide.snr >= th.strong_snr and interior(wide, 0.05):
+    if wide.snr >= th.strong_snr and interior(wide):
         msg = (f"the 1x line is at {wide.found_hz:.4g} Hz, {wide.deviation_percent:+.1f} % from the speed "
                f"{speed.nominal_hz:.4g} Hz ({speed.source}); using it — check the speed")
         _warn(msg, notes)
-        return wide.found_hz, speed.source + f", corrected to the 1x line ({wide.deviation_percent:+.2f} %)", True, msg
+        return SpeedFix(wide.found_hz, speed.source + f", corrected to the 1x line ({wide.deviation_percent:+.2f} %)", True, msg,
+                        "corrected")
+    found = wide_speed_search(f, a, speed.nominal_hz, th)
+    if found is not None:
+        fw, comb, ambiguous = found
+        dev = 100 * (fw / speed.nominal_hz - 1)
+        if not ambiguous:
+            msg = (f"the 1x line is at {fw:.4g} Hz, {dev:+.1f} % from the speed {speed.nominal_hz:.4g} Hz ({speed.source}); "
+                   f"its harmonics explain the spectrum ({comb}/8) — using it, with doubt: check the speed")
+            _warn(msg, notes)
+            return SpeedFix(fw, speed.source + f", corrected to the 1x line ({dev:+.2f} %, wide search)", True, msg, "corrected_wide")
+        msg = (f"no clear 1x line within ±5 % of {speed.nominal_hz:.4g} Hz ({speed.source}); a strong line at {fw:.4g} Hz "
+               f"({dev:+.1f} %, {comb}/8 harmonics) may be the shaft but is not clear — the speed is doubtful, "
+               "no bearing fault is named")
+        _warn(msg, notes)
+        return SpeedFix(speed.nominal_hz, speed.source, False, msg, "ambiguous")
+    if speed.file_hz and abs(speed.nominal_hz / speed.file_hz - 1) > 0.05:
+        msg = (f"the given speed {speed.nominal_hz:.4g} Hz is {100 * (speed.nominal_hz / speed.file_hz - 1):+.1f} % from the "
+               f"speed the recording stores ({speed.file_hz:.4g} Hz) and no 1x line confirms either — the speed is doubtful, "
+               "no bearing fault is named")
+        _warn(msg, notes)
+        return SpeedFix(speed.nominal_hz, speed.source, False, msg, "ambiguous")
     _warn(
         f"no clear 1x line within ±2 % of {speed.nominal_hz:.4g} Hz (best snr {p1.snr:.1f}); speed not refined — "
         "check the speed and the sampling rate if the kinematic lines do not fit",
         notes,
     )
-    return speed.nominal_hz, speed.source, False, None
+    return SpeedFix(speed.nominal_hz, speed.source, False)
 
 
 # ----------------------------------------------------------------------------- 8. severity

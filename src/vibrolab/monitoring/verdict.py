@@ -20,12 +20,12 @@ from dataclasses import dataclass, replace
 
 from .rules import RuleResult
 
-__all__ = ["Verdict", "decide", "DOUBT_FACTORS", "VERDICTS"]
+__all__ = ["Verdict", "decide", "calibrate", "DOUBT_FACTORS", "VERDICTS"]
 
 VERDICTS = ("fault", "no_fault", "inconclusive")
 
 #: Confidence multipliers for doubtful inputs (engineering choices, see docs/monitoring.md).
-DOUBT_FACTORS = {"speed_differs_from_file": 0.7, "speed_not_refined": 0.85}
+DOUBT_FACTORS = {"speed_differs_from_file": 0.7, "speed_not_refined": 0.85, "speed_corrected_wide": 0.5}
 
 
 @dataclass(frozen=True)
@@ -41,9 +41,19 @@ def _scaled(r: RuleResult, factor: float, why: str) -> RuleResult:
     return replace(r, confidence=r.confidence * factor, evidence=ev)
 
 
+def calibrate(r: RuleResult) -> RuleResult:
+    """A named bearing finding with its confidence mapped to P(right) (:mod:`.calibration`);
+    the rule's score is kept as ``evidence["evidence_score"]``."""
+    from .calibration import calibrated_confidence
+
+    score = float(r.evidence.get("evidence_score", r.confidence))
+    return replace(r, confidence=calibrated_confidence(score), evidence=dict(r.evidence, evidence_score=score))
+
+
 def decide(named_bearing, other_findings, candidates, *, fs_doubt=None, kinematic_doubt=None, speed_doubt=None,
-           speed_refined=True, impulsive: str | None = None) -> Verdict:
+           speed_refined=True, impulsive: str | None = None, speed_doubt_kind: str = "") -> Verdict:
     """Combine the steps' results into one verdict (see the module doc for the rules)."""
+    named_bearing = [calibrate(r) for r in named_bearing]
     findings = list(named_bearing) + list(other_findings)
     cands = list(candidates)
     reasons: list[str] = []
@@ -56,7 +66,7 @@ def decide(named_bearing, other_findings, candidates, *, fs_doubt=None, kinemati
         reasons.append(why + " — no bearing fault is named and no bearing is called healthy")
     factor, whys = 1.0, []
     if speed_doubt:
-        factor *= DOUBT_FACTORS["speed_differs_from_file"]
+        factor *= DOUBT_FACTORS["speed_corrected_wide" if speed_doubt_kind == "corrected_wide" else "speed_differs_from_file"]
         whys.append(speed_doubt)
     if not speed_refined:
         factor *= DOUBT_FACTORS["speed_not_refined"]

@@ -25,7 +25,13 @@ def build_diagnosis_report(diagnosis, figure=None) -> Report:
     name = (diagnosis.source or "recording").rsplit("/", 1)[-1]
     rep = Report(f"Diagnosis — {name}", f"{diagnosis.status} · channel {diagnosis.channel} · "
                                         f"{diagnosis.duration_s:.3g} s at {diagnosis.fs:g} Hz")
-    s = rep.section("Summary")
+    _channel_sections(rep, diagnosis, figure)
+    return rep
+
+
+def _channel_sections(rep: Report, diagnosis, figure=None, prefix: str = "") -> None:
+    """The sections of one channel's diagnosis (``prefix`` names the channel in a multi-channel report)."""
+    s = rep.section(prefix + "Summary")
     sev = diagnosis.severity
     points = []
     if diagnosis.findings:
@@ -42,31 +48,52 @@ def build_diagnosis_report(diagnosis, figure=None) -> Report:
     points.append(f"Shaft speed {diagnosis.speed_hz:.4g} Hz ({diagnosis.speed_hz * 60:.1f} rpm), {diagnosis.speed_source}.")
     points += list(diagnosis.notes)
     s.bullets(points)
-    f = rep.section("Findings")
+    f = rep.section(prefix + "Findings")
     rows = [[r.fault, r.component, f"{r.confidence:.2f}", r.indicator, _peaks_text(r.evidence)] for r in diagnosis.findings]
     empty = "none named (inconclusive)" if getattr(diagnosis, "verdict", "") == "inconclusive" else "no fault found"
     f.table(["fault", "component", "confidence", "evidence", "peaks found"], rows or [[empty, "", "", "", ""]])
     expl = diagnosis.explanation() if hasattr(diagnosis, "explanation") else None
     if expl is not None:
-        w = rep.section("Why this verdict")
+        w = rep.section(prefix + "Why this verdict")
         w.bullets([f"Verdict: {expl['verdict']}."] + list(expl["reasons"]))
         w.table(["fault", "component", "why it was not named"],
                 [[o["fault"], o["component"], o["why"]] for o in expl["others"]] or [["–", "", ""]])
         if diagnosis.candidates:
-            c0 = rep.section("Candidates (not named)")
+            c0 = rep.section(prefix + "Candidates (not named)")
             c0.table(["fault", "component", "evidence", "why not named"],
                      [[r.fault, r.component, r.indicator, r.evidence.get("why_not_named", "")] for r in diagnosis.candidates])
     if figure is None:
         figure = diagnosis.plot()
     env = diagnosis.envelope
-    sp = rep.section("Spectrum and envelope spectrum")
+    sp = rep.section(prefix + "Spectrum and envelope spectrum")
     if env is not None:
         sp.paragraph(f"Envelope band {env.band_hz[0]:.0f}–{env.band_hz[1]:.0f} Hz ({env.band_source}). Markers: fault "
                      "frequencies of the machine and their harmonics; highlighted: peaks found.")
     sp.figure(figure, "Amplitude spectrum and squared-envelope spectrum", name="diagnosis")
-    c = rep.section("Indicators checked")
+    c = rep.section(prefix + "Indicators checked")
     c.table(["fired", "fault", "component", "indicator"],
             [["✔" if r.fired else "", r.fault, r.component, r.indicator] for r in diagnosis.checked])
+
+
+def build_multichannel_report(result) -> Report:
+    """Several channels, each with its own bearing (:class:`~vibrolab.monitoring.multichannel.MultiChannelDiagnosis`):
+    the combined verdict, which channel showed what, then each channel's evidence as in the
+    single-channel report."""
+    first = result.channels[0]
+    name = (first.source or "recording").rsplit("/", 1)[-1]
+    rep = Report(f"Diagnosis — {name}", f"{result.status} · {len(result.channels)} channels · "
+                                        f"{first.duration_s:.3g} s at {first.fs:g} Hz")
+    s = rep.section("Combined verdict")
+    s.bullets([f"Verdict: {result.verdict} — fault if any channel names one, else inconclusive if any is, else no fault."]
+              + [f"Channel {d.channel} (bearing {b}): {d.verdict}." for d, (_, b) in zip(result.channels, result.pairs)])
+    s.table(["channel", "bearing", "verdict", "named (confidence)", "candidates"],
+            [[d.channel, b, d.verdict, ", ".join(f"{r.fault} on {r.component} ({r.confidence:.2f})" for r in d.findings) or "–",
+              ", ".join(r.fault for r in d.candidates) or "–"] for d, (_, b) in zip(result.channels, result.pairs)])
+    f = rep.section("Findings, all channels")
+    rows = [[r.evidence.get("channel", ""), r.fault, r.component, f"{r.confidence:.2f}", r.indicator] for r in result.findings]
+    f.table(["channel", "fault", "component", "confidence", "evidence"], rows or [["–", result.status, "", "", ""]])
+    for d, (_, b) in zip(result.channels, result.pairs):
+        _channel_sections(rep, d, prefix=f"Channel {d.channel} ({b}): ")
     return rep
 
 
