@@ -10,7 +10,8 @@ Side by side in the same run:
   band-pass 2.5–4.5 kHz (``sosfiltfilt``), ``scipy.signal.hilbert`` envelope, Hann FFT — no band
   selection, no rules, no severity.
 * the same diagnosis on CWRU 118, where the first stage names nothing and the second stage
-  (raw kurtogram band, whitened sub-bands) runs.
+  (raw kurtogram band, whitened sub-bands) runs;
+* the opt-in methods (``method="cyclic"``, ``method="med"``) on the same record as the first row.
 Process CPU time, medians of repeats with min–max; ratios relative to the scipy baseline.
 """
 
@@ -73,6 +74,11 @@ def main(repeats: int = 15):
     def second_stage():  # nothing named on the first stage: kurtogram + whitened sub-bands too
         return diagnose(sig118, bearing="6205")
 
+    def opt_in(method):  # the opt-in methods on the same record (not the default path)
+        if sig is not None:
+            return lambda: diagnose(sig, bearing="6205", method=method)
+        return lambda: diagnose(x, fs=fs, bearing="6205", speed_hz=29.95, units="g", method=method)
+
     def env_only():
         return envelope_spectrum(x, fs, min_bandwidth_hz=500)
 
@@ -90,6 +96,8 @@ def main(repeats: int = 15):
         ("vibrolab diagnose (full)", _time(full, repeats)),
     ] + ([("vibrolab diagnose, second stage (CWRU 118: nothing named first)", _time(second_stage, repeats))]
          if sig118 is not None else []) + [
+        ("vibrolab diagnose --method cyclic (opt-in)", _time(opt_in("cyclic"), max(3, repeats // 3))),
+        ("vibrolab diagnose --method med (opt-in)", _time(opt_in("med"), max(3, repeats // 3))),
         ("vibrolab envelope_spectrum + kurtogram", _time(env_only, repeats)),
         ("scipy butter+sosfiltfilt+hilbert+FFT (fixed band)", _time(scipy_baseline, repeats)),
     ]

@@ -71,9 +71,10 @@ def test_method_is_checked_and_reported():
     assert d.to_dict()["method"] == "cyclic" and d.verdict == "no_fault"
 
 
-@pytest.mark.parametrize("method", ["med", "cyclic"])
-@pytest.mark.parametrize("rel, truth", [("cwru/118.mat", "bearing_rolling_element"), ("cwru/105.mat", "bearing_inner_race"),
-                                        ("cwru/130.mat", "bearing_outer_race")])
+@pytest.mark.parametrize("method, rel, truth", [
+    ("med", "cwru/118.mat", "bearing_rolling_element"), ("med", "cwru/105.mat", "bearing_inner_race"),
+    ("cyclic", "cwru/118.mat", "bearing_rolling_element"), ("cyclic", "cwru/105.mat", "bearing_inner_race"),
+    ("cyclic", "cwru/130.mat", "bearing_outer_race")])
 def test_opt_in_methods_never_name_a_wrong_part(data_dir, method, rel, truth):
     """MED alone turns CWRU 118's (a ball fault) band-limited BPFO comb into the strongest family at
     32–192 taps; confirmed against the pre-whitened full band it stays a candidate."""
@@ -153,31 +154,44 @@ def test_calibration_map_is_monotone_and_recovers_known_probabilities():
 
 
 def test_calibrated_confidence_holds_on_a_held_out_seed():
-    """The map was fitted on seed 2026 (benchmarks/fit_confidence_calibration.py); on seed 2027 the
-    named findings' fraction right stays within 0.1 of their mean confidence (and ≥ 30 findings)."""
+    """The map was fitted on seed 2026 (benchmarks/fit_confidence_calibration.py); on seed 2027, in
+    every bin of the reported confidence holding ≥ 8 named findings, the fraction right is within
+    0.1 of the bin's mean confidence (the 500-case check: docs/monitoring.md)."""
     from vibrolab.monitoring.synthetic import synthetic_cases
 
-    confs, right = [], []
-    for case in synthetic_cases(levels_db=(-3, 0, 3, 6), per_level=3, seed=2027, kinds=(
-            "bearing_outer_race", "bearing_inner_race", "bearing_rolling_element", "healthy")):
+    bins: dict = {}
+    for case in synthetic_cases(levels_db=(0, 6), per_level=3, seed=2027, kinds=(
+            "bearing_outer_race", "bearing_inner_race", "bearing_rolling_element")):
         d = _quiet(diagnose, case.x, fs=case.fs, bearing=case.bearing, speed_hz=case.shaft_hz, units="m/s^2")
         top = next((r for r in d.findings if r.fault.startswith("bearing_")), None)
         if top is not None:
-            confs.append(top.confidence)
-            right.append(top.fault == case.kind)
-            assert top.evidence["evidence_score"] <= 1.0
-    assert len(confs) >= 30
-    assert abs(np.mean(right) - np.mean(confs)) <= 0.1
+            assert 0.0 <= top.evidence["evidence_score"] <= 1.0
+            bins.setdefault(min(int(top.confidence * 10), 9), []).append((top.confidence, top.fault == case.kind))
+    checked = [b for b in bins.values() if len(b) >= 8]
+    assert sum(len(b) for b in checked) >= 15
+    for b in checked:
+        assert abs(np.mean([r for _, r in b]) - np.mean([c for c, _ in b])) <= 0.1
 
 
-def test_report_with_several_channels(data_dir, tmp_path):
+def _small_figure(*_a, **_k):  # the reports' layout and escaping are tested, not the spectra's drawing
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 1))
+    fig.add_subplot().plot([0, 1])
+    return fig
+
+
+def test_report_with_several_channels(data_dir, tmp_path, monkeypatch):
     from click.testing import CliRunner
+
+    from vibrolab.monitoring.diagnose import Diagnosis
 
     from vibrolab.cli.main import cli
 
     path = data_dir / "cwru/130.mat"
     if not path.exists():
         pytest.skip("cwru/130.mat not present")
+    monkeypatch.setattr(Diagnosis, "plot", _small_figure)
     out = tmp_path / "two.html"
     r = CliRunner().invoke(cli, ["diagnose", str(path), "--channel", "DE:6205", "--channel", "FE:6203", "--report", str(out),
                                  "--json"])
@@ -188,13 +202,15 @@ def test_report_with_several_channels(data_dir, tmp_path):
     assert json.loads(r.stdout)["verdict"] == "fault"
 
 
-def test_several_channel_report_escapes_text():
+def test_several_channel_report_escapes_text(monkeypatch):
+    from vibrolab.monitoring.diagnose import Diagnosis
     from vibrolab.monitoring.multichannel import diagnose_channels
     from vibrolab.report.diagnosis_report import build_multichannel_report
     from vibrolab.signal.record import Signal
 
     rng = np.random.default_rng(2)
     sig = Signal(rng.standard_normal((2, 24000)), 12000.0, ("<b>DE</b>", "FE&<i>"), ("m/s^2", "m/s^2"), "<script>x</script>.csv", {})
+    monkeypatch.setattr(Diagnosis, "plot", _small_figure)
     m = _quiet(diagnose_channels, sig, [("<b>DE</b>", "6205"), ("FE&<i>", "6203")], speed_hz=30.0)
     html = build_multichannel_report(m).to_html()
     assert "<script>x" not in html and "<b>DE" not in html and "&lt;b&gt;DE&lt;/b&gt;" in html

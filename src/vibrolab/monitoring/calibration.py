@@ -25,8 +25,13 @@ import bisect
 
 __all__ = ["CALIBRATION", "calibrated_confidence", "fit_isotonic"]
 
-#: (upper bound of the evidence score, P(right)) — benchmarks/fit_confidence_calibration.py, seed 2026.
-CALIBRATION: tuple[tuple[float, float], ...] = ((1.0, 0.97),)
+#: (upper bound of the evidence score, P(right)) — benchmarks/fit_confidence_calibration.py, seed 2026:
+#: 500 cases, 249 named bearing findings, all 249 right; bins of ≥ 25 findings, so each reads
+#: (25 + 1)/(25 + 2) = 0.963 (the last, 50 findings, 0.98).  Upper bounds rounded up to 4 decimals.
+CALIBRATION: tuple[tuple[float, float], ...] = (
+    (0.5134, 0.963), (0.6594, 0.963), (0.7183, 0.963), (0.7407, 0.963), (0.7652, 0.963),
+    (0.7903, 0.963), (0.8161, 0.963), (0.8472, 0.963), (1.0000, 0.98),
+)
 
 
 def calibrated_confidence(score: float, table=CALIBRATION) -> float:

@@ -183,8 +183,9 @@ class Diagnosis:
         named finding; candidates and other checks are False)."""
         import pandas as pd
 
-        found = {id(r) for r in self.findings}  # by identity: evidence may hold arrays
-        rest = [r for r in self.checked if id(r) not in found]
+        # by (fault, component): a finding is the checked result with its confidence calibrated/scaled
+        found = {(r.fault, r.component) for r in self.findings}
+        rest = [r for r in self.checked if not (r.fired and (r.fault, r.component) in found)]
         order = list(self.findings) + [r for r in rest if not r.fired] + [r for r in rest if r.fired]
         named = {id(r) for r in self.findings}
         rows = [(r.fault, r.component, bool(r.fired), float(r.confidence), r.indicator, id(r) in named) for r in order]

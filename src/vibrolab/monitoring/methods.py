@@ -57,6 +57,20 @@ class MEDResult:
     kurtosis_in: float
     kurtosis_out: float
     iterations: int
+    input: np.ndarray | None = None
+
+    def to_dict(self) -> dict:
+        return {"taps": int(self.filter.size), "kurtosis_in": self.kurtosis_in, "kurtosis_out": self.kurtosis_out,
+                "iterations": self.iterations, "filter": self.filter.tolist()}
+
+    def summary(self) -> str:
+        return (f"minimum-entropy deconvolution: {self.filter.size} taps, kurtosis {self.kurtosis_in:.3g} → "
+                f"{self.kurtosis_out:.3g} in {self.iterations} iterations")
+
+    def plot(self, ax=None, **style):
+        from ..plotting.monitoring import plot_med_result
+
+        return plot_med_result(self, ax=ax, **style)
 
 
 def _kurtosis(y: np.ndarray) -> float:
@@ -94,7 +108,7 @@ def med_filter(x, *, length: int = 64, max_iterations: int = 30, tolerance: floa
             break
         k_old = k_new
     y = fftconvolve(x, f, mode="full")[:n]
-    return MEDResult(f, y, k_in, _kurtosis(y), it)
+    return MEDResult(f, y, k_in, _kurtosis(y), it, x)
 
 
 def med_view(x, fs: float, keep_hz: float, *, length: int | None = None) -> tuple[EnvelopeSpectrum, MEDResult]:

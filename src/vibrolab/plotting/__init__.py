@@ -50,6 +50,7 @@ _FUNCTIONS = {
     "plot_stabilisation": "signals",
     "plot_envelope_spectrum": "monitoring",
     "plot_diagnosis": "monitoring",
+    "plot_med_result": "monitoring",
 }
 
 __all__ = ["DPI", "save_figure", "new_figure", "figure_of", *_FUNCTIONS]

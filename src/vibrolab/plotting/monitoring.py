@@ -182,3 +182,18 @@ def plot_multichannel_diagnosis(result, fig=None, *, envelope_fmax=None):
                      fontsize=10)
     fig.suptitle(f"{(result.channels[0].source or 'recording').rsplit('/', 1)[-1]}: {result.verdict}", fontsize=11)
     return fig
+
+
+def plot_med_result(result, *, ax=None, **style):
+    """Input and output of a minimum-entropy deconvolution, each normalised to its peak."""
+    fig, ax = _new_axes(ax)
+    x = np.asarray(result.input)
+    y = np.asarray(result.output)
+    n = np.arange(y.size)
+    ax.plot(n, x / (np.max(np.abs(x)) or 1.0), lw=0.5, color="#7f7f7f", label=f"input (kurtosis {result.kurtosis_in:.3g})")
+    ax.plot(n, y / (np.max(np.abs(y)) or 1.0), lw=0.6, color=style.get("color", "#d62728"),
+            label=f"MED output, {result.filter.size} taps (kurtosis {result.kurtosis_out:.3g})")
+    ax.set_xlabel("sample")
+    ax.set_ylabel("normalised amplitude")
+    ax.legend(loc="upper right", fontsize=8)
+    return fig
