@@ -330,7 +330,10 @@ def _local_max(a, j: int) -> bool:
 
 
 def wide_speed_search(f, a, nominal_hz: float, th: RuleThresholds):
-    """(line Hz, comb count, ambiguous?) — the best-explained strong line within ±20 % of nominal, or None."""
+    """(line Hz, comb count, ambiguous?) — the best-explained strong line within ±20 % of nominal.
+
+    None when no strong line of the window has WIDE_MIN_COMB harmonics; ambiguous when another
+    strong line explains nearly as many (within 2)."""
     df = float(f[1] - f[0])
     i0, i1 = np.searchsorted(f, [nominal_hz * (1 - WIDE_SEARCH), nominal_hz * (1 + WIDE_SEARCH)])
     seg = a[i0:i1]
@@ -348,9 +351,10 @@ def wide_speed_search(f, a, nominal_hz: float, th: RuleThresholds):
         return None
     cands.sort(reverse=True)
     best_n, best_f = cands[0]
+    if best_n < WIDE_MIN_COMB:  # a strong line without its harmonics is no evidence of another speed
+        return None
     rivals = [n for n, fc in cands[1:] if abs(fc - best_f) > max(3 * df, 0.01 * best_f)]
-    ambiguous = best_n < WIDE_MIN_COMB or (bool(rivals) and max(rivals) > best_n - 2)
-    return best_f, best_n, ambiguous
+    return best_f, best_n, bool(rivals) and max(rivals) > best_n - 2
 
 
 def refine_speed(sp: Spectra, speed: SpeedEstimate, th: RuleThresholds, notes: list) -> SpeedFix:
@@ -361,8 +365,9 @@ def refine_speed(sp: Spectra, speed: SpeedEstimate, th: RuleThresholds, notes: l
     the record: without this a 3 % speed error moves every bearing line out of its ±2 % band and
     a sideband can be named in place of the defect line).  Failing that, the ±20 % window is
     searched for a strong line whose harmonic comb clearly explains the spectrum
-    (:func:`wide_speed_search`): taken with a larger doubt ("corrected_wide"); a strong comb that
-    is not clear ("ambiguous") leaves the speed unconfirmed and no bearing fault can be named.
+    (:func:`wide_speed_search`): taken with a larger doubt ("corrected_wide"); two combs that
+    compete ("ambiguous"), or a given speed > 5 % from the recording's own with no 1× line
+    confirming either, leave the speed doubtful and no bearing fault can be named.
     """
     f, a = sp.frequency_hz, sp.acceleration
     df = float(f[1] - f[0])
