@@ -8,7 +8,7 @@
    must be resolved: Δf ≤ min(FTF, 1×)/8 by default);
 3. one rfft → the acceleration spectrum; the speed refined from the 1× line (±2 %);
 4. severity: overall velocity r.m.s. 10–1000 Hz and its zone;
-5. bearing evidence in two envelope views (:mod:`.bearing_evidence`), the shaft, electrical and
+5. bearing evidence in two envelope views (``monitoring.bearing_evidence``), the shaft, electrical and
    gear rules (:mod:`.rules`);
 6. the verdict (:mod:`.verdict`): ``fault`` (named findings), ``inconclusive`` (candidates
    only) or ``no_fault``; doubt about the sampling rate or speed carried through.
@@ -35,6 +35,7 @@ from .steps import (
     nominal_speed,
     prepare_recording,
     refine_speed as refine_speed_step,
+    SpeedFix,
     severity_step,
     shaft_step,
     spectra,
@@ -88,6 +89,7 @@ class Diagnosis:
     candidates: tuple[RuleResult, ...] = ()
     reasons: tuple[str, ...] = ()
     second_envelope: EnvelopeSpectrum | None = field(default=None, repr=False)
+    method: str = "auto"  # the bearing-evidence method (``diagnose(method=...)``)
 
     def __post_init__(self):
         if not self.verdict:
@@ -137,6 +139,7 @@ class Diagnosis:
             "indicators_checked": [{"fault": r.fault, "component": r.component, "fired": r.fired, "indicator": r.indicator} for r in self.checked],
             "envelope": self.envelope.to_dict() if self.envelope else None,
             "second_envelope": self.second_envelope.to_dict() if self.second_envelope else None,
+            "method": self.method,
             "fault_frequencies": {"bearings": self.fault_frequencies.bearings, "gears": self.fault_frequencies.gears},
             "explanation": self.explanation(),
             "notes": list(self.notes),
@@ -180,8 +183,9 @@ class Diagnosis:
         named finding; candidates and other checks are False)."""
         import pandas as pd
 
-        found = {id(r) for r in self.findings}  # by identity: evidence may hold arrays
-        rest = [r for r in self.checked if id(r) not in found]
+        # by (fault, component): a finding is the checked result with its confidence calibrated/scaled
+        found = {(r.fault, r.component) for r in self.findings}
+        rest = [r for r in self.checked if not (r.fired and (r.fault, r.component) in found)]
         order = list(self.findings) + [r for r in rest if not r.fired] + [r for r in rest if r.fired]
         named = {id(r) for r in self.findings}
         rows = [(r.fault, r.component, bool(r.fired), float(r.confidence), r.indicator, id(r) in named) for r in order]
@@ -200,6 +204,41 @@ def with_second_view(views, rec, sp, machine: Machine):
     mag = np.abs(sp.rfft)
     white = sp.rfft / (mag + 1e-12 * (mag.max() if mag.size and mag.max() > 0 else 1.0))
     return replace(views, secondary=second_view(rec.x, rec.fs, sp.rfft, top, keep), bands=band_views(rec.x, rec.fs, white, top, keep))
+
+
+def bearing_evidence_step(method: str, rec, sp, machine: Machine, shaft_hz: float, th: RuleThresholds, *,
+                          band_hz=None, prewhiten: bool = False):
+    """(envelope views, :class:`BearingEvidence`) by ``method`` — the envelope stages, or an opt-in method."""
+    if not machine.bearings:
+        return None, BearingEvidence((), (), ())
+    views = envelope_step(rec.x, rec.fs, sp.rfft, machine, band_hz=band_hz, prewhiten=prewhiten, second_opinion=False)
+    if method in ("med", "cyclic"):
+        from .bearing_evidence import method_evidence
+
+        mviews = method_views(method, rec, machine)
+        return mviews, method_evidence(mviews.primary, views.primary, machine, shaft_hz, th)
+    first = first_stage(views, machine, shaft_hz, th)
+    bear = bearing_step(views, machine, shaft_hz, th, first)
+    if band_hz is None and not bear.named:  # second stage: the kurtogram band, only when needed
+        views = with_second_view(views, rec, sp, machine)
+        bear = bearing_step(views, machine, shaft_hz, th, first)
+    return views, bear
+
+
+def method_views(method: str, rec, machine: Machine):
+    """The one view of an opt-in method (``monitoring.methods``), reaching the rules' highest line."""
+    from .bearing_evidence import EnvelopeViews
+    from .faults import bearing_frequencies
+    from .methods import cyclic_ees, med_view
+
+    top = max(max(bf.bpfi_hz + bf.shaft_hz, bf.bpfo_hz, bf.two_bsf_hz)
+              for bf in (bearing_frequencies(b, machine.shaft_speed_hz(b.shaft)) for b in machine.bearings))
+    keep = min(rec.fs / 2, max(6 * top, 500.0))  # 3 harmonics + sidebands of every family
+    if method == "med":
+        return EnvelopeViews(med_view(rec.x, rec.fs, keep)[0])
+    # carrier band: the whole band (measured: the kurtogram's band as carrier named CWRU 156, an
+    # outer race, as a cage fault — docs/monitoring.md, "Opt-in methods")
+    return EnvelopeViews(cyclic_ees(rec.x, rec.fs, keep))
 
 
 def _impulsive(views, bearing: BearingEvidence, th: RuleThresholds) -> str | None:
@@ -228,6 +267,7 @@ def diagnose(
     thresholds: RuleThresholds = RuleThresholds(),
     speed_profile_hz=None,
     order_tracking: bool | None = None,
+    method: str = "auto",
 ) -> Diagnosis:
     """Diagnose a vibration recording: severity, bearing, shaft and gear faults, with the evidence.
 
@@ -266,6 +306,10 @@ def diagnose(
     order_tracking : bool, optional
         Force computed order tracking on or off (default: on when the speed varies by more
         than 0.5 %).
+    method : {"auto", "envelope", "med", "cyclic"}, optional
+        The bearing evidence: ``"auto"``/``"envelope"`` the two envelope stages; ``"med"`` the
+        squared envelope spectrum after minimum-entropy deconvolution; ``"cyclic"`` the
+        enhanced envelope spectrum of the cyclic spectral coherence (see Notes).
 
     Returns
     -------
@@ -290,6 +334,18 @@ def diagnose(
     (REFERENCE §2), severity as the 10–1000 Hz velocity r.m.s. against ISO 10816-1 zones
     (REFERENCE §4.1).
 
+    Varying speed: when the machine's reference shaft names a tachometer channel present in the
+    recording, or ``speed_profile_hz`` gives a speed estimate per sample, the record is
+    resampled at constant shaft-angle steps (computed order tracking, ``monitoring.order``) and
+    analysed as if it ran at its mean speed.  ``order_tracking`` forces it on/off; by default it
+    is on when the speed varies by more than 0.5 %.
+
+    ``method`` picks the bearing evidence: ``"auto"`` and ``"envelope"`` — the two envelope stages
+    (``monitoring.bearing_evidence``; ``auto`` would add an opt-in method as a further stage, but none
+    qualified on the developer data: docs/monitoring.md, "Opt-in methods"); ``"med"`` — the squared
+    envelope spectrum after minimum-entropy deconvolution; ``"cyclic"`` — the enhanced envelope
+    spectrum of the cyclic spectral coherence (``monitoring.methods``).
+
     Examples
     --------
     A strong 1× line (0.5 g at 25 Hz): unbalance, and a velocity r.m.s. of
@@ -304,6 +360,10 @@ def diagnose(
     >>> d.verdict, d.findings[0].fault, d.severity.zone, round(d.severity.velocity_rms_mm_s, 1)
     ('fault', 'unbalance', 'D', 22.1)
     """
+    from ..validation import require_choice
+    from .methods import METHODS
+
+    require_choice(method, "method", METHODS, where="diagnose")
     th = thresholds
     rec = prepare_recording(signal, fs=fs, channel=channel, units=units, machine=machine)
     machine = machine_for(machine, bearing, speed_hz)
@@ -312,25 +372,20 @@ def diagnose(
     notes = list(rec.notes) + list(speed.notes)
     check_record_length(rec, machine, speed.nominal_hz, resolution_hz)
     sp = spectra(rec, speed.nominal_hz, notes)
-    shaft_hz, speed_source, refined, speed_fix = speed.nominal_hz, speed.source, True, None
+    fix = SpeedFix(speed.nominal_hz, speed.source, True)
     if refine_speed and can_refine:
-        shaft_hz, speed_source, refined, speed_fix = refine_speed_step(sp, speed, th, notes)
+        fix = refine_speed_step(sp, speed, th, notes)
+    shaft_hz, speed_source, refined = fix.hz, fix.source, fix.refined
     machine = machine.with_speed(shaft_hz)
     ff = fault_frequencies(machine)
     sev = severity_step(rec, sp, machine, severity_class, notes)
-    views, bear = None, BearingEvidence((), (), ())
-    if machine.bearings:
-        views = envelope_step(rec.x, rec.fs, sp.rfft, machine, band_hz=band_hz, prewhiten=prewhiten, second_opinion=False)
-        first = first_stage(views, machine, shaft_hz, th)
-        bear = bearing_step(views, machine, shaft_hz, th, first)
-        if band_hz is None and not bear.named:  # second stage: the kurtogram band, only when needed
-            views = with_second_view(views, rec, sp, machine)
-            bear = bearing_step(views, machine, shaft_hz, th, first)
+    views, bear = bearing_evidence_step(method, rec, sp, machine, shaft_hz, th, band_hz=band_hz, prewhiten=prewhiten)
     others = shaft_step(sp, sev, machine, shaft_hz, th) + gear_step(sp, machine, ff, rec.fs, th, notes)
     v: Verdict = decide(
         bear.named, [r for r in others if r.fired], bear.candidates, fs_doubt=rec.fs_doubt,
-        kinematic_doubt=sp.kinematic_doubt, speed_doubt=speed.doubt or speed_fix, speed_refined=refined or not refine_speed,
-        impulsive=_impulsive(views, bear, th),
+        kinematic_doubt=sp.kinematic_doubt or (fix.doubt if fix.kind == "ambiguous" else None),
+        speed_doubt=speed.doubt or fix.doubt, speed_refined=refined or not refine_speed or fix.kind == "ambiguous",
+        speed_doubt_kind=fix.kind, impulsive=_impulsive(views, bear, th),
     )
     return Diagnosis(
         findings=v.findings, checked=tuple(bear.checked) + tuple(others), severity=sev.severity,
@@ -339,6 +394,6 @@ def diagnose(
         envelope=views.primary if views else None, channel=rec.channel, units=rec.unit, fs=rec.fs,
         duration_s=rec.x.size / rec.fs, source=rec.source, notes=tuple(notes), order_tracked=tracked,
         verdict=v.verdict, candidates=v.candidates, reasons=v.reasons,
-        second_envelope=views.secondary if views else None,
+        second_envelope=views.secondary if views else None, method=method,
     )
 

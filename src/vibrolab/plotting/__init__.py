@@ -57,6 +57,7 @@ _FUNCTIONS = {
     "plot_severity": "standards",
     "plot_comfort_metrics": "standards",
     "plot_road_class": "standards",
+    "plot_med_result": "monitoring",
 }
 
 __all__ = ["DPI", "save_figure", "new_figure", "figure_of", *_FUNCTIONS]

@@ -237,3 +237,16 @@ def plot_fault_frequencies(frequencies, *, ax=None, spectrum=None, kinds=None, f
     lines = [(ln.name, ln.frequency_hz, ln.kind) for ln in frequencies.lines if kinds is None or ln.kind in kinds]
     return _line_plot(lines, ax, spectrum=spectrum, fmax=fmax, harmonics=1, channel=channel,
                       title=f"Fault frequencies of {frequencies.machine}", **style)
+def plot_med_result(result, *, ax=None, **style):
+    """Input and output of a minimum-entropy deconvolution, each normalised to its peak."""
+    fig, ax = _new_axes(ax)
+    x = np.asarray(result.input)
+    y = np.asarray(result.output)
+    n = np.arange(y.size)
+    ax.plot(n, x / (np.max(np.abs(x)) or 1.0), lw=0.5, color="#7f7f7f", label=f"input (kurtosis {result.kurtosis_in:.3g})")
+    ax.plot(n, y / (np.max(np.abs(y)) or 1.0), lw=0.6, color=style.get("color", "#d62728"),
+            label=f"MED output, {result.filter.size} taps (kurtosis {result.kurtosis_out:.3g})")
+    ax.set_xlabel("sample")
+    ax.set_ylabel("normalised amplitude")
+    ax.legend(loc="upper right", fontsize=8)
+    return fig
