@@ -224,6 +224,62 @@ def _load(model, overrides):
     return load_model(model, **overrides)
 
 
+def _varied_values(name, raw, convention):
+    """The values of one varied parameter, checked: road-class letters (upper case, known to
+    ISO 8608), else finite non-negative numbers (speed: positive)."""
+    v = np.asarray(raw) if name != "road_class" else np.asarray([str(x).upper() for x in raw])
+    if v.ndim != 1 or v.size == 0:
+        raise ParameterError(f"vary {name}: needs a non-empty list of values")
+    if name == "road_class":
+        for c in v:
+            iso8608_class_value(c, convention)
+        return v
+    v = v.astype(float)
+    if not np.all(np.isfinite(v)) or np.any(v < 0) or (name == "speed" and np.any(v <= 0)):
+        raise ParameterError(f"vary {name}: values must be finite and {'positive' if name == 'speed' else 'non-negative'}")
+    return v
+
+
+def _grid_groups(base, names, values, speed_m_s, road_class) -> dict:
+    """Grid points grouped by (speed, road class) — they share the frequency grid and input
+    PSD — as {(speed, class): [(grid index, {model parameter: value}), ...]}."""
+    resolved = {n: ([] if n in SPECIAL else _resolve_names(base, n)) for n in names}
+    groups: dict = {}
+    for idx in itertools.product(*[range(len(v)) for v in values]):
+        sp = float(values[names.index("speed")][idx[names.index("speed")]]) if "speed" in names else _speed(speed_m_s)
+        rc = str(values[names.index("road_class")][idx[names.index("road_class")]]) if "road_class" in names else road_class
+        ov = {}
+        for j, n in enumerate(names):
+            if n in SPECIAL:
+                continue
+            for key in resolved[n]:
+                ov[key] = float(values[j][idx[j]])
+        groups.setdefault((sp, rc), []).append((idx, ov))
+    return groups
+
+
+def _best_point(names, values, metrics, objective, travel_limit, tyre_load_limit):
+    """The grid point minimising ``objective`` within the travel and tyre-load limits (None
+    when no point meets them), flagged ``on_grid_edge`` when it lies on an edge of the grid."""
+    shape = tuple(len(v) for v in values)
+    ok = np.ones(shape, bool)
+    if travel_limit is not None:
+        ok &= metrics["suspension_travel_rms"] <= travel_limit
+    if tyre_load_limit is not None:
+        ok &= metrics["dynamic_tyre_load_ratio_rms"] <= tyre_load_limit
+    obj = np.where(ok, metrics[objective], np.inf)
+    if not np.any(np.isfinite(obj)):
+        return None
+    idx = np.unravel_index(int(np.argmin(obj)), shape)
+    best = {"index": [int(i) for i in idx],
+            "parameters": {n: (float(values[j][idx[j]]) if n != "road_class" else str(values[j][idx[j]]))
+                           for j, n in enumerate(names)},
+            **{METRIC_KEYS[m]: float(metrics[m][idx]) for m in METRICS}}
+    if any(i in (0, s - 1) for i, s in zip(idx, shape) if s > 2):
+        best["on_grid_edge"] = True
+    return best
+
+
 @renamed_arguments(speed="speed_m_s")
 def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention: str = "geometric_mean",
                overrides: dict | None = None, objective: str = "weighted_rms_acceleration",
@@ -253,42 +309,16 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
     if tyre_load_limit is not None:
         tyre_load_limit = require_positive(tyre_load_limit, "tyre_load_limit", where="ride sweep")
     names = list(vary)
-    values = []
-    for n in names:
-        v = np.asarray(vary[n]) if n != "road_class" else np.asarray([str(x).upper() for x in vary[n]])
-        if v.ndim != 1 or v.size == 0:
-            raise ParameterError(f"vary {n}: needs a non-empty list of values")
-        if n == "road_class":
-            for c in v:
-                iso8608_class_value(c, convention)
-        else:
-            v = v.astype(float)
-            if not np.all(np.isfinite(v)) or np.any(v < 0) or (n == "speed" and np.any(v <= 0)):
-                raise ParameterError(f"vary {n}: values must be finite and {'positive' if n == 'speed' else 'non-negative'}")
-        values.append(v)
+    values = [_varied_values(n, vary[n], convention) for n in names]
     if "speed" not in names and speed_m_s is None:
         raise ParameterError("ride sweep: a speed is required (speed, or vary speed)")
     if "speed" in names and speed_m_s is not None:  # issue 14, defect 8: the fixed speed was ignored
         shown = f"{speed_m_s:g} m/s" if isinstance(speed_m_s, (int, float)) else repr(speed_m_s)
         raise ParameterError(f"ride sweep: speed is both varied and fixed (speed = {shown}); give one")
     base = _load(model, dict(overrides or {}))
-    resolved = {n: ([] if n in SPECIAL else _resolve_names(base, n)) for n in names}
-    grid = list(itertools.product(*[range(len(v)) for v in values]))
     shape = tuple(len(v) for v in values)
     metrics = {m: np.full(shape, np.nan) for m in METRICS}
-
-    # group grid points by (speed, road class): they share the frequency grid and input PSD
-    groups: dict = {}
-    for idx in grid:
-        sp = float(values[names.index("speed")][idx[names.index("speed")]]) if "speed" in names else _speed(speed_m_s)
-        rc = str(values[names.index("road_class")][idx[names.index("road_class")]]) if "road_class" in names else road_class
-        ov = {}
-        for j, n in enumerate(names):
-            if n in SPECIAL:
-                continue
-            for key in resolved[n]:
-                ov[key] = float(values[j][idx[j]])
-        groups.setdefault((sp, rc), []).append((idx, ov))
+    groups = _grid_groups(base, names, values, speed_m_s, road_class)
     linear = all(_linear_update(base, ov) is not None for items in groups.values() for _, ov in items[:1])
     for (sp, rc), items in groups.items():
         if method == "batched" and linear:
@@ -304,21 +334,7 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
                 r = ride_random(sysp, sp, road_class=rc, convention=convention, n_min=n_min, n_max=n_max, keep_series=False)
                 for m in METRICS:
                     metrics[m][idx] = getattr(r, m)
-    ok = np.ones(shape, bool)
-    if travel_limit is not None:
-        ok &= metrics["suspension_travel_rms"] <= travel_limit
-    if tyre_load_limit is not None:
-        ok &= metrics["dynamic_tyre_load_ratio_rms"] <= tyre_load_limit
-    best = None
-    obj = np.where(ok, metrics[objective], np.inf)
-    if np.any(np.isfinite(obj)):
-        idx = np.unravel_index(int(np.argmin(obj)), shape)
-        best = {"index": [int(i) for i in idx],
-                "parameters": {n: (float(values[j][idx[j]]) if n != "road_class" else str(values[j][idx[j]]))
-                               for j, n in enumerate(names)},
-                **{METRIC_KEYS[m]: float(metrics[m][idx]) for m in METRICS}}
-        if any(i in (0, s - 1) for i, s in zip(idx, shape) if s > 2):
-            best["on_grid_edge"] = True
+    best = _best_point(names, values, metrics, objective, travel_limit, tyre_load_limit)
     road = {"type": "iso8608", "road_class": road_class if "road_class" not in names else "varied",
             "convention": convention}
     return SweepResult(tuple(names), tuple(values), metrics, best, objective,
