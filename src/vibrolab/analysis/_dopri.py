@@ -260,31 +260,23 @@ def pack_base(ub, wb, nb, ubw):
         ubw[max(nb, 1) + b] = wb[b]
 
 
-@njit(cache=True, _nrt=False)
-def stages_of_step(t, h, y, ynew, ytmp, dy, Kst, TC, TA, TB, ny, n, Minv, K, C, src_code, src_par, src_tab,
-                   tgrid, ch_src, ch_vec, base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g):
-    """Stages 2..6 of the Dormand–Prince step from (t, y) with size h into Kst[1:6], then the
-    solution point ynew and its derivative Kst[6] (FSAL): one rhs call site."""
-    for s in range(1, 7):
-        if s < 6:
-            for i in range(ny):
-                acc = y[i]
-                for j in range(s):
-                    acc += h * TA[s, j] * Kst[j, i]
-                ytmp[i] = acc
-            ts = t + TC[s] * h
-        else:
-            for i in range(ny):
-                acc = y[i]
-                for j in range(6):
-                    acc += h * TB[j] * Kst[j, i]
-                ytmp[i] = acc
-                ynew[i] = acc
-            ts = t + h
-        rhs(ts, ytmp, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec,
-            base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
+@njit(cache=True, _nrt=False, inline="always")
+def stage_point(s, t, h, y, ytmp, ynew, Kst, TC, TA, TB, ny):
+    """The state at which stage s + 1 of the Dormand–Prince step is evaluated,
+    y + h Σ_j a_sj k_j into ytmp; for s = 6 the solution point y + h Σ_j b_j k_j (also into ynew)."""
+    if s < 6:
         for i in range(ny):
-            Kst[s, i] = dy[i]
+            acc = y[i]
+            for j in range(s):
+                acc += h * TA[s, j] * Kst[j, i]
+            ytmp[i] = acc
+    else:
+        for i in range(ny):
+            acc = y[i]
+            for j in range(6):
+                acc += h * TB[j] * Kst[j, i]
+            ytmp[i] = acc
+            ynew[i] = acc
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -395,8 +387,12 @@ def integrate(n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src, ch_vec, 
             h = t_end - t
             last = True
         tn = t + h
-        stages_of_step(t, h, y, ynew, ytmp, dy, Kst, TC, TA, TB, ny, n, Minv, K, C, src_code, src_par, src_tab,
-                       tgrid, ch_src, ch_vec, base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
+        for s in range(1, 7):  # stages 2..6, then the solution point (FSAL): one rhs call site
+            stage_point(s, t, h, y, ytmp, ynew, Kst, TC, TA, TB, ny)
+            rhs(t + TC[s] * h if s < 6 else tn, ytmp, dy, n, Minv, K, C, src_code, src_par, src_tab, tgrid, ch_src,
+                ch_vec, base_src, Kb, Cb, e_kind, e_par, e_g, e_h, e_f0, u, w, ub, wb, f, g)
+            for i in range(ny):
+                Kst[s, i] = dy[i]
         nfev += 6
         err = error_norm(y, ynew, Kst, TE, h, rtol, atol, ny)
         if err > 1.0:
