@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import SignalError, VibrolabWarning
+from ..validation import require_int
 from .modal_fit import ModalFit, frf_input, lsfd, modal_from_poles
 
 __all__ = ["LSCF", "lscf", "StabilisationDiagram"]
@@ -81,8 +82,8 @@ class LSCF:
     def __init__(self, n_modes=None, *, max_order=None, fmin=None, fmax=None, frf_type=None,
                  stability_frequency_tol=0.01, stability_damping_tol=0.05, max_damping_ratio=0.3,
                  residuals=("upper", "lower")):
-        if n_modes is not None and (not isinstance(n_modes, (int, np.integer)) or n_modes < 1):
-            raise SignalError(f"n_modes must be a positive integer, got {n_modes!r}")
+        if n_modes is not None:
+            n_modes = require_int(n_modes, "n_modes", minimum=1, where="LSCF", error=SignalError)
         self.n_modes = n_modes
         self.max_order = max_order
         self.fmin = fmin
