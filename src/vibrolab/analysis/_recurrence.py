@@ -26,8 +26,7 @@ from numba import njit
 
 
 @njit(cache=True, fastmath={"contract"})
-def modal_kernel(p00, p01, p10, p11, kr, cr, S, Xa, Xb, Va, Vb, Aa, Ab,
-                 P, dxa, dxb, dva, dvb, daa, dab,
+def modal_kernel(p00, p01, p10, p11, kr, cr, S, Xa, Xb, Va, Vb, Aa, Ab, P, dxa, dxb, dva, dvb, daa, dab,
                  x0, v0, out_x, out_v, out_a, want_v, want_a):
     """Per-mode exact recurrence; modes outer, time inner (the state stays in registers).
 
@@ -47,75 +46,66 @@ def modal_kernel(p00, p01, p10, p11, kr, cr, S, Xa, Xb, Va, Vb, Aa, Ab,
     xf = np.empty(nm)
     vf = np.empty(nm)
     for r in range(nm):
+        a00 = p00[r]
+        a01 = p01[r]
+        a10 = p10[r]
+        a11 = p11[r]
+        k_r = kr[r]
+        c_r = cr[r]
+        x = x0[r]
+        v = v0[r]
         if nin == 1 and not use_p:  # the common single-input case
-            x, v = _mode_one_input(r, p00[r], p01[r], p10[r], p11[r], kr[r], cr[r], S, Xa[0, r], Xb[0, r],
-                                   Va[0, r], Vb[0, r], Aa[0, r], Ab[0, r], x0[r], v0[r], out_x, out_v, out_a,
-                                   want_v, want_a)
+            xa = Xa[0, r]
+            xb = Xb[0, r]
+            va = Va[0, r]
+            vb = Vb[0, r]
+            aa = Aa[0, r]
+            ab = Ab[0, r]
+            for k in range(nt - 1):
+                out_x[r, k] = x
+                sa = S[0, k]
+                sb = S[0, k + 1]
+                if want_v:
+                    out_v[r, k] = v
+                if want_a:
+                    out_a[r, k] = (aa * sa + ab * sb) - (k_r * x + c_r * v)
+                ix = xa * sa + xb * sb
+                iv = va * sa + vb * sb
+                xn = a00 * x + (a01 * v + ix)
+                v = a10 * x + (a11 * v + iv)
+                x = xn
         else:
-            x, v = _mode_general(r, p00[r], p01[r], p10[r], p11[r], kr[r], cr[r], S, Xa, Xb, Va, Vb, Aa, Ab,
-                                 use_p, P, dxa, dxb, dva, dvb, daa, dab, x0[r], v0[r], out_x, out_v, out_a,
-                                 want_v, want_a)
+            for k in range(nt - 1):
+                out_x[r, k] = x
+                if want_v:
+                    out_v[r, k] = v
+                ix = 0.0
+                iv = 0.0
+                ia = 0.0
+                for i in range(nin):
+                    sa = S[i, k]
+                    sb = S[i, k + 1]
+                    ix += Xa[i, r] * sa + Xb[i, r] * sb
+                    iv += Va[i, r] * sa + Vb[i, r] * sb
+                    ia += Aa[i, r] * sa + Ab[i, r] * sb
+                if use_p:
+                    pa = P[r, k]
+                    pb = P[r, k + 1]
+                    ix += dxa[r] * pa + dxb[r] * pb
+                    iv += dva[r] * pa + dvb[r] * pb
+                    ia += daa[r] * pa + dab[r] * pb
+                if want_a:
+                    out_a[r, k] = ia - (k_r * x + c_r * v)
+                # state terms last: with FMA contraction the dependency chain is two FMAs
+                xn = a00 * x + (a01 * v + ix)
+                v = a10 * x + (a11 * v + iv)
+                x = xn
         out_x[r, nt - 1] = x
         if want_v:
             out_v[r, nt - 1] = v
         xf[r] = x
         vf[r] = v
     return xf, vf
-
-
-@njit(cache=True, fastmath={"contract"}, inline="always")
-def _mode_one_input(r, a00, a01, a10, a11, k_r, c_r, S, xa, xb, va, vb, aa, ab, x, v, out_x, out_v, out_a,
-                    want_v, want_a):
-    """Samples 0..nt−2 of mode r driven by the single signal S[0]; returns the final (x, v)."""
-    for k in range(out_x.shape[1] - 1):
-        out_x[r, k] = x
-        sa = S[0, k]
-        sb = S[0, k + 1]
-        if want_v:
-            out_v[r, k] = v
-        if want_a:
-            out_a[r, k] = (aa * sa + ab * sb) - (k_r * x + c_r * v)
-        ix = xa * sa + xb * sb
-        iv = va * sa + vb * sb
-        xn = a00 * x + (a01 * v + ix)
-        v = a10 * x + (a11 * v + iv)
-        x = xn
-    return x, v
-
-
-@njit(cache=True, fastmath={"contract"}, inline="always")
-def _mode_general(r, a00, a01, a10, a11, k_r, c_r, S, Xa, Xb, Va, Vb, Aa, Ab, use_p, P, dxa, dxb, dva, dvb,
-                  daa, dab, x, v, out_x, out_v, out_a, want_v, want_a):
-    """Samples 0..nt−2 of mode r driven by every signal of S and the modal force P[r];
-    returns the final (x, v)."""
-    nin = S.shape[0]
-    for k in range(out_x.shape[1] - 1):
-        out_x[r, k] = x
-        if want_v:
-            out_v[r, k] = v
-        ix = 0.0
-        iv = 0.0
-        ia = 0.0
-        for i in range(nin):
-            sa = S[i, k]
-            sb = S[i, k + 1]
-            ix += Xa[i, r] * sa + Xb[i, r] * sb
-            iv += Va[i, r] * sa + Vb[i, r] * sb
-            ia += Aa[i, r] * sa + Ab[i, r] * sb
-        if use_p:
-            pa = P[r, k]
-            pb = P[r, k + 1]
-            ix += dxa[r] * pa + dxb[r] * pb
-            iv += dva[r] * pa + dvb[r] * pb
-            ia += daa[r] * pa + dab[r] * pb
-        if want_a:
-            out_a[r, k] = ia - (k_r * x + c_r * v)
-        # state terms last: with FMA contraction the dependency chain is two FMAs
-        xn = a00 * x + (a01 * v + ix)
-        v = a10 * x + (a11 * v + iv)
-        x = xn
-    return x, v
-
 
 @njit(cache=True, fastmath={"contract"})
 def modal_kernel_t(p00, p01, p10, p11, kr, cr, S, Xa, Xb, Va, Vb, Aa, Ab,
