@@ -9,7 +9,8 @@
    fields, the CLI adds its flags when it reports.
 4. Result classes have ``to_dict``, ``summary`` and ``plot(ax=...)``; table-shaped results also
    ``to_dataframe``.  **A result class is a frozen dataclass whose name ends with one of**
-   :data:`RESULT_SUFFIXES` (methods inherited from a base class in the same module count).
+   :data:`RESULT_SUFFIXES` (methods inherited from a base class in the same module, or from a
+   base class imported by name from another module of the package, count).
 5. No import circles between modules (imports inside functions count; a lazy re-export of a
    moved name in a module ``__getattr__`` does not).
 
@@ -191,12 +192,29 @@ def _takes_ax(fn: ast.FunctionDef) -> bool:
     return any(a.arg == "ax" for a in args.args + args.kwonlyargs + args.posonlyargs)
 
 
-def _result_problems(tree: ast.AST):
+def _imported_classes(tree: ast.AST, module: str, is_pkg: bool, root: Path) -> dict:
+    """Top-level classes of the package imported by name at the top of a module
+    (``from .._fields import KeyedDict``): name -> ClassDef, so their methods count as inherited."""
+    out = {}
+    for node in tree.body:
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        target = _resolve(module, is_pkg, node)
+        base = root.joinpath(*target.split("."))
+        path = base.with_suffix(".py") if base.with_suffix(".py").exists() else base / "__init__.py"
+        if not path.exists():
+            continue
+        defined = {n.name: n for n in _tree(path).body if isinstance(n, ast.ClassDef)}
+        out.update({a.asname or a.name: defined[a.name] for a in node.names if a.name in defined})
+    return out
+
+
+def _result_problems(tree: ast.AST, imported: dict | None = None):
     classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
     for cls in classes.values():
         if not (_is_frozen_dataclass(cls) and cls.name.endswith(RESULT_SUFFIXES)) or cls.name in NOT_RESULTS:
             continue
-        meths = _methods(cls, classes)
+        meths = _methods(cls, {**(imported or {}), **classes})
         need = ["to_dict", "summary", "plot"] + (["to_dataframe"] if cls.name in TABLE_RESULTS else [])
         for name in need:
             if name not in meths:
@@ -227,7 +245,7 @@ def violations(root: Path, package: str = PACKAGE) -> set[str]:
             for node in raise_nodes:
                 if node.exc is not None and any("--" in s for s in _strings(node.exc)):
                     found.add(f"flag in raise: {rel}:{node.lineno}")
-        for cls, problem in _result_problems(tree):
+        for cls, problem in _result_problems(tree, _imported_classes(tree, module, is_pkg, root)):
             found.add(f"result {problem}: {rel}::{cls}")
     return found
 
@@ -370,5 +388,9 @@ def test_checker_allows_what_the_rules_allow(tmp_path):
                         "    def summary(self): ...\n    def plot(self, *, ax=None): ...\n"
                         "@dataclass(frozen=True)\nclass BarResponse(Base):\n    pass\n"
                         "@dataclass\nclass MutableResult:\n    pass\n",
+        "physics/mixin.py": "class Keyed:\n    def to_dict(self): ...\n",
+        "physics/w.py": "from dataclasses import dataclass\nfrom .mixin import Keyed\n"
+                        "@dataclass(frozen=True)\nclass BazResult(Keyed):\n    def summary(self): ...\n"
+                        "    def plot(self, ax=None): ...\n",
     }
     assert violations(_write(tmp_path, {**GOOD, **ok}), "pkg") == set()
