@@ -176,12 +176,55 @@ def require_time_axis(time, *, where: str | None = None, name: str = "time", err
     return t
 
 
-def require_text_file(path, *, error=ParameterError, max_bytes: int = 512 * 2**20) -> None:
-    """Refuse a file that is not UTF-8 text (a binary file given as a CSV table), naming it."""
-    import codecs
-    import os
+#: Largest description file read whole (a model, machine, batch, rotor or machine-history TOML):
+#: the largest real one is a few kB; 64 MiB bounds what a mistaken path can cost.
+MAX_DESCRIPTION_BYTES = 64 * 2**20
 
-    size = os.path.getsize(path)
+
+def require_regular_file(path, *, where: str | None = None, what: str = "file", max_bytes: int | None = None,
+                         error=ParameterError) -> int:
+    """The size in bytes of ``path`` if it is a regular file (within ``max_bytes``).
+
+    Every reader of a user's file calls this before opening it: a device (``/dev/zero`` never
+    ends), a FIFO (blocks until a writer comes), a socket or a directory is one ``error``
+    naming the file and what was expected, never read.  A missing file stays the
+    ``FileNotFoundError`` the CLI reports as ``PATH: No such file or directory``.
+    """
+    import os
+    import stat
+
+    label = where or str(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise FileNotFoundError(2, "No such file or directory", str(path)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise error(f"{label}: is a directory, not a {what}")
+    if not stat.S_ISREG(st.st_mode):
+        raise error(f"{label}: not a regular file (a device, pipe or socket); give a {what}")
+    if max_bytes is not None and st.st_size > max_bytes:
+        raise error(f"{label}: the file is {st.st_size:,} bytes; the limit for a {what} is {max_bytes:,}")
+    return st.st_size
+
+
+def read_user_bytes(path, *, where: str | None = None, what: str = "file", max_bytes: int = MAX_DESCRIPTION_BYTES,
+                    error=ParameterError) -> bytes:
+    """The bytes of a user's file, read only if it is a regular file within ``max_bytes``
+    (:func:`require_regular_file`); never more than ``max_bytes`` are read, even if it grows."""
+    require_regular_file(path, where=where, what=what, max_bytes=max_bytes, error=error)
+    with open(path, "rb") as fh:
+        data = fh.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise error(f"{where or path}: the file is over {max_bytes:,} bytes, the limit for a {what}")
+    return data
+
+
+def require_text_file(path, *, error=ParameterError, max_bytes: int = 512 * 2**20, what: str = "text table") -> None:
+    """Refuse a file that is not UTF-8 text (a binary file given as a CSV table), naming it;
+    a special file or directory is refused by :func:`require_regular_file` first."""
+    import codecs
+
+    size = require_regular_file(path, what=what, error=error)
     if size > max_bytes:
         raise error(f"{path}: the file is {size:,} bytes; the limit for a text table is {max_bytes:,}")
     decoder = codecs.getincrementaldecoder("utf-8-sig")()

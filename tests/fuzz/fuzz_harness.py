@@ -51,10 +51,37 @@ BASES: dict[str, list[str]] = {
                   "--damping-ratio", "0.02", "--json"],
     "conveyor": ["--mass", "200 kg", "--ratio", "1.2", "--unbalance", "0.05 kg*m", "--speed", "960 rpm", "--json"],
     "shaking-table": ["--synthetic", "pga=3m/s^2,duration=5s,seed=1", "--periods", "0:2:21", "--json"],
+    "rod": ["--length", "2 m", "--E", "200 GPa", "--rho", "7850 kg/m^3", "--A", "1 cm^2", "--modes", "3", "--json"],
+    "string": ["--length", "0.65 m", "--tension", "70 N", "--mass-per-length", "0.4 g/m", "--modes", "3", "--json"],
+    "shaft": ["--length", "1.2 m", "--G", "80 GPa", "--rho", "7850 kg/m^3", "--section", "circle:D=20mm", "--modes", "3",
+              "--json"],
+    "runup": ["{w}/runup.csv", "--channel", "probe_x", "--tach", "tach", "--json"],
+    # the history store: a SQLite file in the work folder, made by make_store (--db is an output)
+    "monitor init": ["--db", "{w}/hist.db"],
+    "monitor add-machine": [str(EX / "machine_cwru_history.toml"), "--db", "{w}/hist.db"],
+    "monitor ingest": ["{w}/2026-01-05T08-00-00.csv", "-m", "CWRU rig", "-p", "DE", "--units", "g", "--speed", "1797 rpm", "-j", "1",
+                       "--watch-count", "1", "--watch-interval", "0.01", "--db", "{w}/hist.db"],
+    "monitor status": ["--json", "--db", "{w}/hist.db"],
+    "monitor trend": ["CWRU rig", "DE", "--json", "--db", "{w}/hist.db"],
+    "monitor alarms": ["--json", "--db", "{w}/hist.db"],
+    "monitor export": ["--format", "csv", "-o", "{w}/out/history.csv", "--db", "{w}/hist.db"],
+    "monitor dashboard": ["-o", "{w}/out/fleet.html", "--db", "{w}/hist.db"],
+    "monitor refresh": ["--db", "{w}/hist.db"],
+    # sub-commands of a group with its own argument: the group's tokens come from GROUP_BASES
+    "rotor campbell": ["--points", "11", "--modes", "2", "--json"],
+    "rotor critical-speeds": ["--speed", "0:6000 rpm", "--json"],
+    "rotor map": ["--points", "5", "--modes", "2", "--json"],
+    "rotor modes": ["--speed", "3600 rpm", "--modes", "4", "--json"],
+    "rotor stability": ["--speed", "3600 rpm", "--json"],
+    "rotor unbalance": ["--unbalance", "100 g*mm@node4", "--probe", "node4", "--speed", "0:4000 rpm", "--points", "50",
+                        "--json"],
 }
 
+#: A valid value of a group's own arguments (``vibrolab rotor ROTOR campbell``).
+GROUP_BASES: dict[str, list[str]] = {"rotor": ["jeffcott"]}
+
 #: Options and arguments that name files the command writes.
-OUTPUT_NAMES = re.compile(r"^(plot|plot_path|plot_file|out|output|output_path|report|report_file)$")
+OUTPUT_NAMES = re.compile(r"^(plot|plot_path|plot_file|out|output|output_path|report|report_file|db)$")
 
 
 def make_files(w: Path) -> None:
@@ -88,6 +115,43 @@ def make_files(w: Path) -> None:
     (w / "dup_time.csv").write_text("time,x\n0,1\n0,2\n0,3\n0,4\n")
     (w / "foreign.png").write_bytes(b"a user's own file")
     (w / "adir").mkdir(exist_ok=True)
+    _runup_record(w / "runup.csv")
+    tm = np.arange(12000) / 12000.0  # 1 s at 12 kHz (the CWRU machine's envelope band reaches 4.5 kHz)
+    np.savetxt(w / "2026-01-05T08-00-00.csv", np.c_[tm, np.sin(2 * np.pi * 30 * tm)], delimiter=",",
+               header="time,DE", comments="", fmt="%.8g")
+    make_store(w)
+
+
+def make_store(w: Path) -> None:
+    """The history store the ``monitor`` cases start from: one machine, one measurement."""
+    import contextlib
+    import io
+
+    from vibrolab.cli.main import main
+
+    for argv in (["monitor", "init"], ["monitor", "add-machine", str(EX / "machine_cwru_history.toml")],
+                 ["monitor", "ingest", str(w / "2026-01-05T08-00-00.csv"), "-m", "CWRU rig", "-p", "DE", "--units", "g", "--speed",
+                  "1797 rpm", "-j", "1"]):
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()) as err:
+            rc = main(argv + ["--db", str(w / "hist.db")])
+        assert rc == 0, (argv, err.getvalue())
+
+
+def _runup_record(path: Path) -> None:
+    """A run-up through a 25 Hz critical speed: a once-per-revolution tach pulse and the 1× response
+    of a single-dof rotor, |H| = r² / √((1 − r²)² + (2ζr)²) (Rao, eq. 10.7, unbalance excitation)."""
+    import numpy as np
+
+    fs, duration = 2000.0, 6.0
+    t = np.arange(int(fs * duration)) / fs
+    speed_hz = 10.0 + 6.0 * t  # 10 → 46 Hz
+    phase = 2 * np.pi * np.cumsum(speed_hz) / fs
+    r = speed_hz / 25.0
+    amp = r**2 / np.sqrt((1 - r**2) ** 2 + (2 * 0.05 * r) ** 2)
+    lag = np.arctan2(2 * 0.05 * r, 1 - r**2)
+    tach = (np.mod(phase, 2 * np.pi) < 2 * np.pi * speed_hz / fs * 3).astype(float) * 5.0
+    np.savetxt(path, np.c_[t, amp * np.cos(phase - lag), tach], delimiter=",", header="time,probe_x,tach",
+               comments="", fmt="%.8g")
 
 
 def bad_files(w: Path) -> list[str]:
@@ -108,12 +172,28 @@ class Param:
     kind: str  # quantity:<dimension> | float | int | choice | path | flag | text | output
     choices: tuple = ()
     multiple: bool = False
+    opts: tuple = ()  # every spelling of an option ("-o", "--out"); () for an argument
+    metavar: str = ""  # an argument's name in messages ("MODEL")
+    group: bool = False  # an argument of the enclosing group ("vibrolab rotor ROTOR campbell")
 
 
 @dataclass
 class Command:
     path: str  # "modes", "models show"
     params: list[Param] = field(default_factory=list)
+    group: str | None = None  # the enclosing group whose own arguments come before the sub-command
+
+    def line(self, pos: list[str], opts: list, group_pos: list[str] | None = None) -> list[str]:
+        """The argument vector: group path, the group's own arguments, sub-command, positionals, options."""
+        words = self.path.split()
+        if self.group is not None:
+            g = len(self.group.split())
+            gpos = GROUP_BASES.get(self.group, []) if group_pos is None else group_pos
+            words = words[:g] + list(gpos) + words[g:]
+        argv = words + list(pos)
+        for f, v in opts:
+            argv += [f] if v is None else [f, v]
+        return argv
 
 
 def _kind(p: click.Parameter) -> tuple[str, tuple]:
@@ -138,8 +218,9 @@ def _kind(p: click.Parameter) -> tuple[str, tuple]:
 #: Commands left out of the in-process campaign, each with the reason and where its bad input is
 #: tested instead.  Keep this short: a new command is fuzzed unless it is listed here.
 NOT_FUZZED = {
-    "app": "serves until Ctrl-C (a fuzz case would never end); bad input: tests/app",
-    "monitor": "writes its history database by design (every subcommand); bad input: tests/history",
+    "app": "serves until Ctrl-C; its request handlers are fuzzed in-process instead (test_fuzz_app.py)",
+    "monitor trend": "open finding: with fewer measurements than a baseline needs, --json prints the onset "
+                     "baseline (NaN) as null — a silent null (monitoring/, docs/reliability.md)",
 }
 
 
@@ -150,7 +231,7 @@ def commands() -> list[Command]:
     out = []
     ctx = click.Context(cli)
 
-    def visit(group, prefix):
+    def visit(group, prefix, inherited=(), owner=None):
         for name in group.list_commands(ctx):
             cmd = group.get_command(ctx, name)
             if cmd is None:
@@ -159,22 +240,57 @@ def commands() -> list[Command]:
             if path in NOT_FUZZED:
                 continue
             if isinstance(cmd, click.Group):
-                visit(cmd, path)
+                own = [p for p in _params(cmd, group=True) if p.flag is None]
+                visit(cmd, path, own or inherited, path if own else owner)
                 continue
-            params = []
-            for p in cmd.params:
-                if p.name in ("help",) or getattr(p, "hidden", False):
-                    continue
-                kind, choices = _kind(p)
-                flag = None
-                if isinstance(p, click.Option):
-                    flag = max(p.opts, key=len)
-                params.append(Param(p.name, flag, kind, choices, bool(getattr(p, "multiple", False) or
-                                                                       (getattr(p, "nargs", 1) == -1))))
-            out.append(Command(path, params))
+            out.append(Command(path, list(inherited) + _params(cmd), owner))
 
     visit(cli, "")
     return out
+
+
+def _params(cmd, group=False) -> list[Param]:
+    params = []
+    for p in cmd.params:
+        if p.name in ("help",) or getattr(p, "hidden", False):
+            continue
+        kind, choices = _kind(p)
+        flag = max(p.opts, key=len) if isinstance(p, click.Option) else None
+        params.append(Param(p.name, flag, kind, choices,
+                            bool(getattr(p, "multiple", False) or (getattr(p, "nargs", 1) == -1)),
+                            tuple(p.opts) if isinstance(p, click.Option) else (),
+                            "" if isinstance(p, click.Option) else p.human_readable_name, group))
+    return params
+
+
+def names_parameter(line: str, param: Param, value: str | None) -> bool:
+    """Does one error line name the parameter a bad value was given to?  (the campaign's rule)
+
+    Accepted: any spelling of its flag (``--rho``, ``-o``), its field name (``density``,
+    ``mass_per_length``, ``mass per length``), an argument's name (``MODEL``), or, for a file or
+    folder, its name or the name of its folder.  One exception, click's: a value starting with
+    ``-`` given where a positional belongs is read as an option, and the line names that token
+    (``No such option '-5'``) — the CLI cannot know which positional was meant.
+    """
+    text = line.lower()
+
+    def word(w: str) -> bool:
+        return bool(w) and re.search(r"(?<![\w-])" + re.escape(w.lower()) + r"(?![\w])", text) is not None
+
+    keys = set(param.opts) | {o.lstrip("-") for o in param.opts if o.startswith("--")}
+    keys |= {param.name, param.name.replace("_", " "), param.name.replace("_", "-"), param.metavar}
+    if any(word(k) for k in keys if k):
+        return True
+    if value:
+        m = re.search(r"no such option '(-[^']*)'", text)
+        if value.startswith("-") and m and value.lower().startswith(m.group(1)):
+            return True
+        if param.flag is None and len(value) < 300 and f"{value.lower()}: no such file" in text:
+            return True  # the file named as given (``-: No such file or directory``)
+        if "/" in value and len(value) < 300:
+            p = Path(value)
+            return any(word(n) for n in (p.name, p.parent.name) if n and n not in (".", ".."))
+    return False
 
 
 # ------------------------------------------------------------------------------ values
@@ -266,9 +382,25 @@ def run_checked(argv: list[str], w: Path, outputs: tuple[str, ...] = ()) -> Outc
     return Outcome(list(argv), rc, o, e, cpu, problems)
 
 
+#: The history store of the ``monitor`` cases: written by design by every monitor command (and
+#: checkpointed by SQLite whenever a connection closes), so its changes are not "touched files".
+STORE = "hist.db"
+
+
+def _is_sqlite(p: str) -> bool:
+    try:
+        with open(p, "rb") as fh:
+            return fh.read(16) == b"SQLite format 3\x00"
+    except OSError:
+        return False
+
+
 def _scratch(p: str, allowed) -> bool:
-    """Batch parts beside an allowed output are the batch's own (removed at the end)."""
-    return any(p.startswith(a + ".parts") for a in allowed)
+    """Batch parts beside an allowed output are the batch's own (removed at the end); so are a
+    SQLite store's journal files (``hist.db-wal``, ``-shm``, ``-journal``)."""
+    if Path(p).name == STORE or p.endswith(("-wal", "-shm", "-journal")) or _is_sqlite(p):
+        return True  # a store a monitor case made (its own output then), checkpointed when its engine closes
+    return any(p.startswith(a + ".parts") or p in (a + "-wal", a + "-shm", a + "-journal") for a in allowed)
 
 
 #: JSON keys documented to be null for a non-finite value (docs/conventions.md, SDOF: "Q of an

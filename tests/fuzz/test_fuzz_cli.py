@@ -25,9 +25,11 @@ from hypothesis import strategies as st
 import fuzz_harness as fh
 
 LONG = os.environ.get("VIBROLAB_LONG_TESTS") == "1"
-SLOW = {"report": 6, "eom": 6, "batch": 10, "diagnose": 12, "ride-sweep": 10, "identify": 25, "frf-estimate": 25,
-        "ride": 30, "simulate": 35}
-DEFAULT_EXAMPLES = 62
+SLOW = {"report": 4, "eom": 4, "batch": 8, "diagnose": 8, "ride-sweep": 6, "identify": 15, "frf-estimate": 15,
+        "ride": 15, "simulate": 20, "monitor ingest": 12, "monitor dashboard": 10}
+DEFAULT_EXAMPLES = 26  # × 43 command paths ≈ 950 cases in the normal run
+#: ``VIBROLAB_FUZZ_MISSES=path.jsonl``: list error lines that do not name their parameter (not failed).
+MISSES = os.environ.get("VIBROLAB_FUZZ_MISSES")
 CMDS = fh.commands()
 
 #: (command, parameter, problem prefix) → owner and reason.  Matched failures are counted, not failed.
@@ -112,9 +114,14 @@ def _value(draw, param: fh.Param, w: Path):
 def _argv(draw, cmd: fh.Command, w: Path):
     base = [t.format(w=w) for t in fh.BASES.get(cmd.path, [])]
     pos, opts = _split(cmd, base)
+    group_pos = [t.format(w=w) for t in fh.GROUP_BASES.get(cmd.group, [])] if cmd.group else None
     param = draw(st.sampled_from(cmd.params)) if cmd.params else None
+    value = None
     if param is not None:
-        if param.flag is None:  # an argument: replace the base's first positional (or add one)
+        if param.group:  # the enclosing group's argument
+            value = _value(draw, param, w)
+            group_pos = [value] + group_pos[1:]
+        elif param.flag is None:  # an argument: replace the base's first positional (or add one)
             value = _value(draw, param, w)
             pos = [value] + pos[1:] if pos else [value]
         elif param.kind == "flag":
@@ -123,23 +130,32 @@ def _argv(draw, cmd: fh.Command, w: Path):
             value = _value(draw, param, w)
             kept = [(f, v) for f, v in opts if f != param.flag or param.multiple]
             opts = kept + [(param.flag, value)]
-    argv = cmd.path.split() + pos
-    for f, v in opts:
-        argv += [f] if v is None else [f, v]
-    protected = {str(w / n) for n in ("foreign.png", "rec.csv", "batch.toml", "hit.csv", "decay.csv")}
+    argv = cmd.line(pos, opts, group_pos)
+    protected = {str(w / n) for n in ("foreign.png", "rec.csv", "batch.toml", "hit.csv", "decay.csv", "runup.csv")}
     outputs = tuple(v for f, v in opts if v and any(p.flag == f and p.kind == "output" for p in cmd.params)
                     and v not in protected)
-    return argv, outputs, (param.name if param else "-")
+    return argv, outputs, param, value
 
 
 _WARM: set = set()
 
 
+def _base_line(cmd, w):
+    return cmd.line(*_split(cmd, [t.format(w=w) for t in fh.BASES.get(cmd.path, [])]),
+                    [t.format(w=w) for t in fh.GROUP_BASES.get(cmd.group, [])] if cmd.group else None)
+
+
+def _base_outputs(cmd, argv):
+    """The base line's outputs: values of its output options (``--db`` too) and files under out/."""
+    flags = {o for p in cmd.params if p.kind == "output" for o in p.opts}
+    return tuple(a for i, a in enumerate(argv) if "/out/" in a or (i and argv[i - 1] in flags))
+
+
 def _warm(cmd, w):
     """Run the base line once, so the command's modules are imported before the watch is set."""
     if cmd.path not in _WARM:
-        argv = cmd.path.split() + [t.format(w=w) for t in fh.BASES.get(cmd.path, [])]
-        fh.run_checked(argv, w, outputs=tuple(a for a in argv if "/out/" in a))
+        argv = _base_line(cmd, w)
+        fh.run_checked(argv, w, outputs=_base_outputs(cmd, argv))
         _WARM.add(cmd.path)
 
 
@@ -148,8 +164,8 @@ def test_base_invocation_is_valid(cmd, work):
     """The valid line each fuzz case starts from works (else the campaign tests nothing)."""
     if cmd.path not in fh.BASES:
         pytest.skip(f"no base invocation for {cmd.path!r}: fuzzed from an empty line")
-    argv = cmd.path.split() + [t.format(w=work) for t in fh.BASES[cmd.path]]
-    o = fh.run_checked(argv, work, outputs=tuple(a for a in argv if "/out/" in a))
+    argv = _base_line(cmd, work)
+    o = fh.run_checked(argv, work, outputs=_base_outputs(cmd, argv))
     assert o.rc == 0 and not o.problems, (o.err[-500:], o.problems)
 
 
@@ -157,12 +173,8 @@ def _norm(text: str) -> str:
     return "".join(ch for ch in text.lower() if ch.isalnum())
 
 
-def _names_it(err: str, pname: str, argv) -> bool:
-    """Does the error line name the fuzzed parameter (its flag, field name or the file given)?"""
-    line = _norm(err.strip().splitlines()[-1] if err.strip() else "")
-    keys = {_norm(pname)} | {_norm(a) for a in argv if a.startswith("--") and _norm(a) == _norm(pname)}
-    keys |= {_norm(Path(a).name) for a in argv if "/" in a and len(a) < 300}
-    return any(k and k in line for k in keys)
+def _error_line(err: str) -> str:
+    return err.strip().splitlines()[-1] if err.strip() else ""
 
 
 def _known(path, pname, problems):
@@ -174,16 +186,24 @@ def _fuzz(cmd: fh.Command):
               phases=(Phase.explicit, Phase.generate), suppress_health_check=list(HealthCheck))
     @given(data=st.data())
     def case(work, data):
-        argv, outputs, pname = data.draw(st.composite(lambda draw: _argv(draw, cmd, work))(), label="argv")
+        argv, outputs, param, value = data.draw(st.composite(lambda draw: _argv(draw, cmd, work))(), label="argv")
+        pname = param.name if param else "-"
         _warm(cmd, work)
         o = fh.run_checked(argv, work, outputs=outputs)
+        if (o.rc == 2 and param is not None and not o.problems and not MISSES
+                and not fh.names_parameter(_error_line(o.err), param, value)):
+            o.problems.append(f"error line does not name {param.flag or param.metavar or param.name}")
         c = COUNTS[cmd.path]
         c["cases"] += 1
         c["cpu_s"] += o.cpu_s
         if o.rc in (0, 2):
             c[f"exit{o.rc}"] += 1
-        if o.rc == 2 and _names_it(o.err, pname, argv):
+        if o.rc == 2 and (param is None or fh.names_parameter(_error_line(o.err), param, value)):
             c["named"] += 1
+        elif o.rc == 2 and MISSES:  # a list to work from, one JSON line each (then not failed)
+            with open(MISSES, "a") as out:
+                out.write(json.dumps({"cmd": cmd.path, "param": pname, "argv": [a[:80] for a in argv],
+                                      "err": _error_line(o.err)[:300]}) + "\n")
         if not o.problems:
             return
         for p in o.problems:

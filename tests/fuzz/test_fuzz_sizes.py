@@ -1,7 +1,8 @@
 """Size cases (issue #15 item 7): each runs in a subprocess whose peak RSS is measured with
 ``resource`` and capped (address space 3 GiB, 60 s): exit 2 with one line, ≤ 1 GiB, ≤ 10 s CPU.
 
-Cases owned by other helpers and not fixed on this branch are marked xfail with the owner.
+Cases owned by other helpers and not fixed on this branch are marked xfail with the owner;
+``SUCCEED`` cases must run (exit 0) within the bounds instead.
 """
 
 from __future__ import annotations
@@ -30,11 +31,13 @@ except (OSError, StopIteration):
 open(sys.argv[1], "w").write(json.dumps({"rc": rc, "cpu_s": time.process_time() - t0, "maxrss_kib": peak}))
 """
 
-OWNED = {  # case id → owner: reason (xfail until their branch lands)
-    "chain n=200000": "arch-model: #6 library dof-count guard",
-    "models show chain n=1e9": "arch-model: #6 library dof-count guard",
-    "/dev/zero as a model": "arch-signal: #7 special files",
-}
+OWNED: dict[str, str] = {}  # case id → owner: reason (xfail until their branch lands); none left
+
+#: Cases that must *succeed* within the bounds (exit 0, < 1 GiB): the size defaults make them
+#: cheap (above 300 dofs the lowest 20 modes by the sparse solver; mode shapes left out of the
+#: JSON above 100,000 values).  CPU bound 30 s: building 200,000 elements from the library
+#: spec takes ~7 s on the shared machine (model/spec.py; the speed issue).  Long profile only.
+SUCCEED = {"chain n=200000": 30.0}
 
 CASES = {
     "spectrum nfft 1e9": ["spectrum", "{w}/rec.csv", "--nfft", "1000000000"],
@@ -45,7 +48,8 @@ CASES = {
     "shaking-table 1e6 s record": ["shaking-table", "--synthetic", "duration=1e6s"],
     "simulate 1e7 s": ["simulate", "sdof", "--duration", "1e7 s"],
     "ride 1e6 s": ["ride", "quarter-car-2dof", "--road", "iso8608:C", "--speed", "20 m/s", "--duration", "1e6 s"],
-    "chain n=200000": ["modes", "chain", "--set", "n=200000"],
+    "chain n=200000": ["modes", "chain", "--set", "n=200000", "--json"],
+    "chain n=20000 all modes": ["modes", "chain", "--set", "n=20000", "--modes", "all"],
     "models show chain n=1e9": ["models", "show", "chain", "--set", "n=1e9"],
     "/dev/zero as a model": ["modes", "/dev/zero"],
     "/dev/zero as a road": ["ride", "quarter-car-2dof", "--road", "/dev/zero", "--speed", "20 m/s"],
@@ -70,6 +74,8 @@ LONG = __import__("os").environ.get("VIBROLAB_LONG_TESTS") == "1"
 
 
 def _marks(k):
+    if k in SUCCEED and not LONG:
+        return pytest.param(k, marks=pytest.mark.skip(reason="a 200,000-dof build (~7 s): VIBROLAB_LONG_TESTS=1"))
     if k not in OWNED:
         return k
     if not LONG:  # each runs into the 60 s cap today: only in the long profile
@@ -89,6 +95,10 @@ def test_size_case_is_refused_within_bounds(case, work, tmp_path):
     assert result.exists(), f"killed or crashed: {proc.stderr[-500:]}"
     r = json.loads(result.read_text())
     peak = r["maxrss_kib"] * 1024
+    if case in SUCCEED:
+        assert r["rc"] == 0 and peak < GIB and r["cpu_s"] < SUCCEED[case], (r, proc.stderr[-400:])
+        assert len(proc.stdout) < 10 * 2**20  # the JSON without 4 million shape values
+        return
     assert r["rc"] == 2, proc.stderr[-400:]
     assert peak < GIB, f"peak RSS {peak / GIB:.2f} GiB"
     assert r["cpu_s"] < 10

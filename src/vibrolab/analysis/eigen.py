@@ -21,6 +21,9 @@ from ..exceptions import ModelError, ParameterError, SolverError
 #: Relative size (to the largest |ω²|) under which an eigenvalue counts as a rigid-body mode.
 RIGID_TOLERANCE = 1e-13
 METHODS = ("auto", "dense", "tridiagonal", "sparse", "state-space")
+#: Largest mode-shape matrix (dofs × modes) solved for: 2**25 float64 = 256 MiB; every mode of
+#: a 5,792-dof model.  Larger models ask for their lowest modes (the sparse solver).
+MAX_MODE_SHAPE_VALUES = 2**25
 
 
 # ---------------------------------------------------------------------------- structure helpers
@@ -226,6 +229,12 @@ def real_modes(system, n_modes=None, method="auto", *, return_peak=False):
     """(ω² (n_modes,), mass-normalised Φ (n_dof, n_modes), method used); ascending ω².
     ``return_peak`` appends max|φ| per mode."""
     _check_mass(system)
+    from ..validation import require_size
+
+    n = system.n_dof
+    count = n * (n if n_modes is None else min(int(n_modes), n))
+    require_size(count, "n_modes", MAX_MODE_SHAPE_VALUES, where=f"model {system.name!r} ({n:,} dofs)",
+                 what=f"mode-shape values ({'all' if n_modes is None else n_modes} modes × {n:,} dofs)")
     M, K = system.mass_matrix, system.stiffness_matrix
     if not is_symmetric(M) or not is_symmetric(K):
         raise ModelError(f"model {system.name!r}: mass and stiffness matrices must be symmetric")

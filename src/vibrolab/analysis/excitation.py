@@ -234,9 +234,10 @@ class BaseAcceleration:
 def read_samples(path, column=None, *, where="file") -> Sampled:
     """A CSV/TXT with columns time,value (header optional) or a single value column
     (then the values are taken at the simulation's sample times, starting at t = 0)."""
+    from ..validation import require_text_file
+
     p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(2, "No such file", str(p))
+    require_text_file(p, error=SignalError, what="force table")  # missing, special, binary: one clear error
     text = p.read_text(encoding="utf-8", errors="replace").splitlines()
     rows = [ln for ln in text if ln.strip() and not ln.lstrip().startswith("#")]
     if not rows:

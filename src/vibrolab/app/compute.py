@@ -349,4 +349,4 @@ def report_html(catalogue: dict, state) -> str:
     if errors:
         raise VibrolabError("; ".join(f"{k}: {v}" for k, v in errors.items()))
     system = load_model(choice.ref, **overrides)
-    return build_report(system, progress=False).html()
+    return build_report(system, progress=False).to_html()

@@ -123,6 +123,8 @@ class Workbench:
         if not isinstance(message, dict):
             return json.dumps({"id": None, "error": "message must be a JSON object"})
         mid, action, state = message.get("id"), message.get("action", "compute"), message.get("state", {})
+        if not isinstance(state, dict):
+            return json.dumps({"id": mid, "error": f"state must be a JSON object, got {type(state).__name__}"})
         try:
             if action == "compute":
                 return json.dumps({"id": mid, "result": compute.compute_view(self.catalogue, state)}, allow_nan=False,

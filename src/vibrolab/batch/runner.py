@@ -142,8 +142,10 @@ def run_batch(
     if out is not None and not out.parent.exists():
         raise BatchError(f"out {out}: folder {out.parent} does not exist")
     if out is not None:  # refuse a file we may not replace before any work or parts folder
-        from ..io.output import check_target
+        from ..io.output import check_target, register_input
 
+        for f in _input_files(spec):  # the workers' reads are not seen here: name them first
+            register_input(f)
         check_target(out)
     chunks = chunks_of(spec)
     parts = _parts_dir(out, spec)
@@ -183,6 +185,23 @@ def run_batch(
     return BatchResult(table, out, len(table), n_err, resumed)
 
 
+def _input_files(spec: BatchSpec) -> set[str]:
+    """Files a batch's tasks will read: its model, and every option or task value naming an
+    existing file (recordings, machines, tables) — so that ``out`` can never be one of them."""
+    values = [spec.model, *spec.options.values()] + [v for params in spec.tasks for v in params.values()]
+    return {v for v in {x for x in values if isinstance(x, str)} if os.path.isfile(v)}
+
+
+def _run_chunk_recording_inputs(spec, chunk):
+    """``run_chunk`` in a worker process, with the (device, inode) of every file it read: the
+    parent adds them to the run's inputs (the overwrite policy's audit hook sees only its own)."""
+    from ..io.output import guarded, input_ids
+
+    with guarded():
+        rows = run_chunk(spec, chunk)
+        return rows, input_ids()
+
+
 def _progress(total, initial, enabled):
     from tqdm import tqdm
 
@@ -208,18 +227,21 @@ def _execute_pool(spec, chunks, todo, workers, retries: int = 2):
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
+    from ..io.output import add_input_ids
+
     remaining = list(todo)
     for attempt in range(retries + 1):
         failed = []
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            futs = {pool.submit(run_chunk, spec, chunks[i]): i for i in remaining}
+            futs = {pool.submit(_run_chunk_recording_inputs, spec, chunks[i]): i for i in remaining}
             for fut in as_completed(futs):
                 i = futs[fut]
                 try:
-                    rows = fut.result()
+                    rows, read = fut.result()
                 except BrokenProcessPool:  # a worker died (killed, out of memory): rerun its chunks
                     failed.append(i)
                     continue
+                add_input_ids(read)
                 yield i, rows
         if not failed:
             return

@@ -133,10 +133,11 @@ class BatchSpec:
 def load_batch(path) -> BatchSpec:
     path = Path(path)
     where = str(path)
-    from ..validation import parse_toml
+    from ..validation import parse_toml, read_user_bytes
 
     try:
-        raw = parse_toml(path.read_bytes(), where, error=BatchError)
+        raw = parse_toml(read_user_bytes(path, where=where, what="batch file", error=BatchError), where,
+                         error=BatchError)
     except FileNotFoundError:
         raise BatchError(f"{where}: no such batch file") from None
     return batch_from_dict(raw, where=where, base_dir=path.parent)
@@ -263,8 +264,11 @@ def _fleet_tasks(fleet, where, base_dir: Path) -> list[dict]:
     if fleet.get("table"):
         import csv
 
+        from ..validation import require_text_file
+
         tpath = base_dir / fleet["table"]
         try:
+            require_text_file(tpath, error=BatchError, what="fleet table")
             with open(tpath, newline="") as fh:
                 for row in csv.DictReader(fh):
                     table[Path(row["file"]).name] = row

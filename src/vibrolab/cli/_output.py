@@ -92,6 +92,21 @@ def emit(result, *, json: bool = False, plot=None, report=None, report_builder=N
     return None
 
 
+def reports_fields(flags: dict[str, str]):
+    """Decorator (under the click ones): run the command inside :func:`cli_fields` ``(flags)``."""
+    import functools
+
+    def decorate(fn):
+        @functools.wraps(fn)
+        def run(*args, **kwargs):
+            with cli_fields(flags):
+                return fn(*args, **kwargs)
+
+        return run
+
+    return decorate
+
+
 @contextmanager
 def cli_fields(flags: dict[str, str]):
     """Re-raise a library error whose message starts with a field name (``"vary speed: …"``)

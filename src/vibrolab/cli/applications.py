@@ -7,7 +7,7 @@ import math
 import click
 
 from ._common import emit_json, emit_table, fmt, quantity_option
-from ._output import json_option, save_plot
+from ._output import json_option, reports_fields, save_plot
 from .defaults_echo import defaults_line, defaults_used
 
 HARVESTER_DEFAULTS = ("base_acceleration",)
@@ -115,6 +115,7 @@ def harvester(mass, beam_mass, forcing_factor, stiffness, damping, damping_ratio
 @quantity_option("--incline", dimension="angle", default="0 deg", show_default=True)
 @json_option()
 @click.option("--plot", type=click.Path(dir_okay=False), default=None, help="Amplitude and floor force vs operating ratio (PNG).")
+@reports_fields({"conveyor: n_springs": "--springs"})
 def conveyor(mass, stiffness, ratio, springs, damping_ratio, unbalance, speed, throw_angle, incline, as_json, plot):
     """Vibratory conveyor on inclined leaf springs with counter-rotating exciters:
     operating ratio, trough amplitude and direction, throw number, floor force."""

@@ -111,10 +111,10 @@ def main(argv=None) -> int:
         return 2
     for i, a in enumerate(argv):  # no value or path is this long; echoing it would flood the terminal
         if "\x00" in a:  # a shell cannot pass one; an in-process caller can
-            click.echo(f"error: argument {i + 1} contains a NUL character", err=True)
+            click.echo(f"error: {_owner_of(argv, i)}: the value contains a NUL character", err=True)
             return 2
         if len(a) > MAX_ARGUMENT:
-            name = argv[i - 1] if i and argv[i - 1].startswith("-") else f"argument {i + 1}"
+            name = _owner_of(argv, i)
             click.echo(f"error: {name}: the value is {len(a):,} characters long; at most {MAX_ARGUMENT:,}", err=True)
             return 2
 
@@ -134,6 +134,8 @@ def main(argv=None) -> int:
     except click.ClickException as exc:
         if debug:
             traceback.print_exc()
+        if isinstance(exc, click.BadParameter) and isinstance(exc.param, click.Argument) and exc.param_hint is None:
+            exc.param_hint = f"'{exc.param.human_readable_name}'"  # its name, not the list of its choices
         # one line, like every other user error (click's usage banner adds three more)
         hint = f" (see 'vibrolab {exc.ctx.command_path.split(' ', 1)[-1]} --help')" if getattr(exc, "ctx", None) and " " in exc.ctx.command_path else ""
         click.echo(f"error: {_one_line(exc.format_message())}{hint}", err=True)
@@ -185,9 +187,30 @@ def _empty_value(argv):
         if a == "" or (a.startswith("--") and a.endswith("=") and "=" not in a[:-1]):
             if a:
                 return a[:-1]
-            prev = argv[i - 1] if i else ""
-            return prev if prev.startswith("-") else f"argument {i + 1}"
+            return _owner_of(argv, i)
     return None
+
+
+def _owner_of(argv, i) -> str:
+    """The option flag or argument name (``MODEL``) whose value is ``argv[i]``, for messages:
+    click's own parser is run over the line (sub-commands too) without converting values."""
+    token, cmd, ctx, rest = argv[i], cli, None, list(argv)
+    try:
+        while True:
+            ctx = click.Context(cmd, info_name=cmd.name, parent=ctx, resilient_parsing=True)
+            opts, args, _ = cmd.make_parser(ctx).parse_args(args=list(rest))
+            for p in cmd.params:
+                value = opts.get(p.name)
+                if token in (value if isinstance(value, (list, tuple)) else [value]):
+                    return max(p.opts, key=len) if isinstance(p, click.Option) else p.human_readable_name
+            sub = cmd.get_command(ctx, args[0]) if isinstance(cmd, click.Group) and args else None
+            if sub is None:
+                break
+            cmd, rest = sub, args[1:]
+    except (click.ClickException, IndexError, TypeError):
+        pass
+    prev = argv[i - 1] if i else ""
+    return prev if prev.startswith("-") else f"argument {i + 1}"
 
 
 if __name__ == "__main__":  # pragma: no cover

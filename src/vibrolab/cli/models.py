@@ -8,6 +8,8 @@ Other commands load their MODEL argument with::
 
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import click
 
 from ._common import emit_json, emit_table, fmt, parse_set_options  # noqa: F401
@@ -27,18 +29,32 @@ def load_model_from_cli(model: str, set_items=(), **kwargs):
     from ._output import collect_warnings
 
     overrides = parse_set_options(set_items)
-    with collect_warnings(only=VibrolabWarning):
+    with collect_warnings(only=VibrolabWarning), _set_named():
         system = load_model(model, **overrides, **kwargs)
     return system
+
+
+@contextmanager
+def _set_named():
+    """An unknown --set NAME is reported with the flag it came from."""
+    from ..exceptions import VibrolabError
+
+    try:
+        yield
+    except VibrolabError as exc:
+        if "unknown parameter" in str(exc) and not str(exc).startswith("--set"):
+            raise type(exc)(f"--set: {exc}") from None
+        raise
 
 
 def _resolved_spec(model: str, set_items=()):
     """(spec with every override applied, where) for export/show."""
     from ..io.model_file import apply_overrides, resolve_spec
 
-    spec, where, rest = resolve_spec(model, **parse_set_options(set_items))
-    if rest:
-        spec = apply_overrides(spec, rest, where=where)
+    with _set_named():
+        spec, where, rest = resolve_spec(model, **parse_set_options(set_items))
+        if rest:
+            spec = apply_overrides(spec, rest, where=where)
     return spec, where
 
 

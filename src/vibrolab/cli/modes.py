@@ -12,6 +12,11 @@ from ._common import emit_json, emit_table, fmt, quantity_option
 from ._output import collect_warnings, emit, json_option, save_plot
 
 SET_HELP = 'Override a parameter, e.g. --set body.mass="300 kg" (repeatable).'
+#: Mode-shape values (dofs × modes) that --json prints without --shapes (~2 MB of JSON); the
+#: 20 lowest modes of a 200,000-dof chain are 4 million values (~110 MB, 16 s to print).
+MAX_JSON_SHAPE_VALUES = 100_000
+#: With --shapes, at most this many values (~250 MB of JSON).
+MAX_SHAPES = 10_000_000
 
 
 def _load(model, set_items):
@@ -27,8 +32,11 @@ def _load(model, set_items):
               help="The lowest N modes, or 'all'.  Default: all modes up to 300 dofs, the lowest 20 "
                    "(sparse solver) above.")
 @json_option("Machine-readable output (one JSON object).")
+@click.option("--shapes", "with_shapes", is_flag=True,
+              help=f"Put the mode shapes into --json however many (default: only up to "
+                   f"{MAX_JSON_SHAPE_VALUES:,} values, dofs × modes; a note says when they are left out).")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None, help="Write the mode shapes as a PNG.")
-def modes(model, set_items, n_modes, as_json, plot_path):
+def modes(model, set_items, n_modes, as_json, with_shapes, plot_path):
     """Natural frequencies, damping ratios and mode shapes of MODEL (a model file or a
     library name, see `vibrolab models list`)."""
     from ..analysis.modal import modal_analysis
@@ -52,11 +60,18 @@ def modes(model, set_items, n_modes, as_json, plot_path):
                     "(--modes all for every mode, --modes N for another count)")
     elif n_modes == "all" or str(n_modes).strip().lower() == "all":
         n_modes = None
+    if with_shapes:
+        from ..validation import require_size
+
+        n = system.n_dof * (system.n_dof if n_modes is None else min(n_modes, system.n_dof))
+        require_size(n, "--shapes", MAX_SHAPES, what=f"mode-shape values in the JSON ({system.n_dof:,} dofs × "
+                                                      f"{'all' if n_modes is None else n_modes} modes)")
     with collect_warnings():
         result = modal_analysis(system, n_modes=n_modes)
-    if as_json or plot_path:
-        emit(result, json=as_json, plot=plot_path, text="")
+    if plot_path:
+        emit(result, plot=plot_path, text="")
     if as_json:
+        emit_json(_json_without_big_shapes(result.to_dict(), result, with_shapes))
         return
     if note:
         click.echo(f"{note}; solver: {result.method}")
@@ -101,6 +116,21 @@ def modes(model, set_items, n_modes, as_json, plot_path):
         emit_table(srows, head)
     if plot_path:
         click.echo(f"plot written to {plot_path}")
+
+
+def _json_without_big_shapes(d: dict, result, with_shapes: bool) -> dict:
+    """The modes JSON, its mode shapes left out (with a note saying so) above
+    ``MAX_JSON_SHAPE_VALUES`` unless --shapes asked for them."""
+    count = len(result.dofs) * result.n_modes
+    if with_shapes or count <= MAX_JSON_SHAPE_VALUES:
+        return d
+    for key in ("mode_shapes", "mode_shapes_imag"):
+        d.pop(key, None)
+    d["mode_shapes_left_out"] = count
+    d["notes"] = list(d.get("notes", [])) + [
+        f"mode shapes left out of the JSON: {len(result.dofs):,} dofs × {result.n_modes} modes = {count:,} values "
+        f"> {MAX_JSON_SHAPE_VALUES:,}; add --shapes to include them (or --plot for a figure)"]
+    return d
 
 
 @click.command("frf")

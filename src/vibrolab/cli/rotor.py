@@ -121,7 +121,7 @@ def critical_speeds_cmd(r, speed, operating, unbalance_node, as_json):
 
     lo, hi = _speed_range(speed)
     cd = campbell(r, np.linspace(lo, hi, 161), n_modes=8, orders=(1,))
-    node = unbalance_node
+    node = None if unbalance_node is None else r.node_index(unbalance_node, where="--unbalance-node")
     if node is None:
         node = max(r.disks, key=lambda d: d.mass).node if r.disks else r.n_nodes // 2
     resp = unbalance_response(r, [(node, 1e-4, 0.0)], np.linspace(max(lo, 1e-3 * hi), hi, 1500), probe=node)

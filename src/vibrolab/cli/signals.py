@@ -6,6 +6,9 @@ import click
 
 from ..exceptions import SignalError
 from ._common import emit_json, emit_table, fmt, quantity_option
+from ._output import reports_fields
+
+_WINDOW_FLAGS = {"force_window": "--force-window", "response_window": "--response-window"}
 
 _FS_HELP = "Sampling rate with a unit ('12 kHz'); needed where the file stores none, overrides otherwise."
 
@@ -55,6 +58,8 @@ def _channel_option(f):
 @click.option("--units", help="Declare the channel unit (carried, not converted), e.g. 'm/s^2'.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Write a PNG.")
+@reports_fields({"spectrum: n_fft": "--nfft", "spectrum: n_per_segment": "--segment",
+                 "psd: n_per_segment": "--segment", "spectrogram: n_per_segment": "--segment"})
 def spectrum(file, channel, fs, kind, window, scaling, segment, overlap, nfft, fmax, n_peaks, variable, units, as_json,
              plot_path):
     """Amplitude spectrum, PSD or spectrogram of one channel of FILE.
@@ -203,6 +208,7 @@ def _estimate(files, force_ch, response_ch, estimator, force_window, response_wi
 @quantity_option("--fmax", dimension="frequency", require_unit=True, help="Report/plot up to this frequency.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Write a PNG (magnitude, phase, coherence).")
+@reports_fields(_WINDOW_FLAGS)
 def frf_estimate(files, force_ch, response_ch, estimator, force_window, response_window, segment, frf_type, fs, fmax,
                  as_json, plot_path):
     """Estimate an FRF (H1 or H2) and the coherence from force and response records.
@@ -308,6 +314,7 @@ def _identify_decay(files, channel, fs, as_json, plot_path):
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Write a PNG (FRF with the identified model).")
 @click.option("--stabilisation", "stab_path", type=click.Path(dir_okay=False),
               help="LSCF: write the stabilisation diagram as a PNG.")
+@reports_fields(_WINDOW_FLAGS)
 def identify(files, decay_flag, frf_flag, n_modes, method, fmin, fmax, max_order, channel, force_ch, response_ch, estimator,
              force_window, response_window, segment, frf_type, fs, as_json, plot_path, stab_path):
     """Natural frequencies and damping ratios from a free decay (--decay) or an FRF (--frf).

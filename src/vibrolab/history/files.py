@@ -40,6 +40,9 @@ class FileSpec:
 
 
 def sha256_file(path, chunk: int = 1 << 20) -> str:
+    from ..validation import require_regular_file
+
+    require_regular_file(path, what="recording file", error=SignalError)  # /dev/zero would never end
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(chunk), b""):
@@ -105,7 +108,10 @@ def read_manifest(path) -> list[FileSpec]:
 
     ``file`` is relative to the manifest's folder.  Empty cells mean "not given".
     """
+    from ..validation import require_text_file
+
     path = Path(path)
+    require_text_file(path, error=ParameterError, what="manifest")
     with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
         cols = [c.strip() for c in (reader.fieldnames or [])]

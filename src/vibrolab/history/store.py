@@ -103,12 +103,12 @@ class Store:
         """Register (or update) a machine from its description file; ``[[point]]`` tables add points."""
         from ..monitoring.machine import Machine
 
+        from ..validation import parse_toml, read_user_bytes
+
         path = Path(path)
-        text = path.read_text(encoding="utf-8")
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise HistoryError(f"{path.name}: not valid TOML ({exc})") from None
+        raw = read_user_bytes(path, what="machine file", error=HistoryError)  # never /dev/zero or a FIFO
+        data = parse_toml(raw, path.name, error=HistoryError)  # binary, syntax and nesting errors
+        text = raw.decode("utf-8")
         pts = data.pop("point", [])
         if isinstance(pts, dict):
             pts = [pts]

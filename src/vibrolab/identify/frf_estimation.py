@@ -149,8 +149,8 @@ class FRFEstimator:
         est = str(estimator).upper()
         if est not in ("H1", "H2"):
             raise SignalError(f"estimator must be 'H1' or 'H2', got {estimator!r}")
-        for w in (force_window, response_window, window):
-            parse_window(w)
+        for field, w in (("force_window", force_window), ("response_window", response_window), ("window", window)):
+            parse_window(w, field)
         if frf_type is not None and frf_type not in FRF_TYPES:
             raise SignalError(f"frf_type must be one of {', '.join(FRF_TYPES)}, got {frf_type!r}")
         if not 0 <= overlap < 1:

@@ -26,7 +26,7 @@ def atomic_path(path, suffix: str | None = None, *, record: bool = True):
     output.check_target(path)
     path = Path(path)
     if path.parent and not path.parent.exists():
-        raise FileNotFoundError(2, "No such directory", str(path.parent))
+        raise FileNotFoundError(2, f"its folder {str(path.parent)!r} does not exist", str(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or path.suffix, dir=path.parent or ".")
     os.close(fd)
     try:

@@ -49,11 +49,9 @@ def read_spec(path) -> dict:
     """Parse a TOML model file into a spec (no validation beyond TOML syntax)."""
     path = Path(path)
     where = str(path)
-    try:
-        raw = path.read_bytes()
-    except IsADirectoryError:
-        raise ModelError(f"{where}: is a directory, not a model file") from None
-    from ..validation import parse_toml
+    from ..validation import parse_toml, read_user_bytes
+
+    raw = read_user_bytes(path, where=where, what="model file", error=ModelError)  # never /dev/zero or a FIFO
 
     return parse_toml(raw, where, error=ModelError)  # binary, syntax and nesting errors
 

@@ -90,6 +90,18 @@ def register_input(path) -> None:
     _remember(path)
 
 
+def input_ids() -> frozenset:
+    """The (device, inode) of every input recorded so far: a worker process returns them to the
+    parent, whose audit hook never saw the worker's reads (:func:`add_input_ids`)."""
+    return frozenset(_S.inputs)
+
+
+def add_input_ids(ids) -> None:
+    """Record inputs read by a worker process of this run (ids from its :func:`input_ids`)."""
+    if _S.depth:
+        _S.inputs.update(ids)
+
+
 @contextmanager
 def guarded(*, overwrite: bool = False):
     """Apply the overwrite policy to every file written inside the block (nests)."""

@@ -15,7 +15,11 @@ def load_rotor(path_or_name):
     if isinstance(path_or_name, str) and path_or_name in rotor_names():
         return library_rotor(path_or_name)
     path = Path(path_or_name)
-    if not path.is_file():
+    try:
+        found = path.is_file()
+    except OSError:  # a name too long for the file system is no rotor either
+        found = False
+    if not found:
         raise ModelError(f"no such rotor file or library rotor: {str(path_or_name)[:200]!r} "
                          f"(library: {', '.join(rotor_names())})")
     from .model_file import read_spec

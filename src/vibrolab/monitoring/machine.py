@@ -459,10 +459,11 @@ _NUMERIC = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
 # ----------------------------------------------------------------------------- TOML
 def load_machine(path) -> Machine:
     """Read a machine description TOML file (see the module docstring for the layout)."""
-    from ..validation import parse_toml
+    from ..validation import parse_toml, read_user_bytes
 
     path = Path(path)
-    data = parse_toml(path.read_bytes(), path.name, error=ModelError)
+    raw = read_user_bytes(path, where=str(path), what="machine file", error=ModelError)
+    data = parse_toml(raw, path.name, error=ModelError)
     return _machine_from_dict(data, path.name)
 
 

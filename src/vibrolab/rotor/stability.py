@@ -85,7 +85,7 @@ def stability_screen(rotor: Rotor, speed: float, *, node=None, max_cross_couplin
         max_cross_coupling = 0.2 * max(float(np.max(np.abs(b.coefficients(speed)[0]))) for b in rotor.bearings) \
             if rotor.bearings else 1e6
     if not (max_cross_coupling > 0):
-        raise ModelError(f"{rotor.name}: maximum cross-coupling must be positive, got {max_cross_coupling!r}")
+        raise ModelError(f"{rotor.name}: max_cross_coupling (the largest cross-coupling) must be positive, got {max_cross_coupling!r}")
     Q = np.linspace(0.0, max_cross_coupling, points)
     deltas = []
     for q in Q:

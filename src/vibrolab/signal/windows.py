@@ -50,32 +50,33 @@ _ALIASES = {
 WINDOW_NAMES = ("rectangular", "hann", "hamming", "blackman", "blackmanharris", "flattop", "force:F", "exponential:E")
 
 
-def parse_window(spec) -> tuple[str, float | None]:
-    """``"exponential:0.01"`` → ("exponential", 0.01); raises SignalError on an unknown name."""
+def parse_window(spec, field: str = "window") -> tuple[str, float | None]:
+    """``"exponential:0.01"`` → ("exponential", 0.01); raises SignalError on an unknown name
+    (messages name ``field``, the field the spec came from, e.g. ``force_window``)."""
     if spec is None:
         return "boxcar", None
     text = str(spec).strip().lower()
     name, _, arg = text.partition(":")
     name = name.strip()
     if name not in _ALIASES:
-        raise SignalError(f"window {spec!r} is not known (choose from {', '.join(WINDOW_NAMES)})")
+        raise SignalError(f"{field} {spec!r} is not known (choose from {', '.join(WINDOW_NAMES)})")
     name = _ALIASES[name]
     param = None
     if arg.strip():
         try:
             param = float(arg)
         except ValueError:
-            raise SignalError(f"window {spec!r}: parameter {arg!r} is not a number") from None
+            raise SignalError(f"{field} {spec!r}: parameter {arg!r} is not a number") from None
     if name == "force":
         param = 0.01 if param is None else param
         if not 0 < param <= 1:
-            raise SignalError(f"window {spec!r}: force-window fraction must be in (0, 1], got {param:g}")
+            raise SignalError(f"{field} {spec!r}: force-window fraction must be in (0, 1], got {param:g}")
     elif name == "exponential":
         param = 0.01 if param is None else param
         if not 0 < param <= 1:
-            raise SignalError(f"window {spec!r}: exponential end value must be in (0, 1], got {param:g}")
+            raise SignalError(f"{field} {spec!r}: exponential end value must be in (0, 1], got {param:g}")
     elif param is not None:
-        raise SignalError(f"window {spec!r}: {name} takes no parameter")
+        raise SignalError(f"{field} {spec!r}: {name} takes no parameter")
     return name, param
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import stat
 from pathlib import Path
 
 import numpy as np
@@ -27,18 +26,15 @@ def _mib(n: int) -> str:
 
 def check_regular_file(p: Path) -> None:
     """Refuse anything but a regular file (``/dev/zero``, FIFOs, sockets) and files over the cap."""
+    from ...validation import require_regular_file
+
     where = str(p)
-    try:
-        st = os.stat(p)
-    except FileNotFoundError:
-        raise FileNotFoundError(2, "No such file or directory", where) from None
-    if stat.S_ISDIR(st.st_mode):
+    if os.path.isdir(p):
         raise IsADirectoryError(21, "Is a directory", where)
-    if not stat.S_ISREG(st.st_mode):
-        raise SignalError(f"{where}: not a regular file (a device, pipe or socket); give a recording file")
-    if st.st_size > MAX_SIGNAL_FILE_BYTES:
+    size = require_regular_file(p, what="recording file", error=SignalError)
+    if size > MAX_SIGNAL_FILE_BYTES:
         raise SignalError(
-            f"{where}: file size {_mib(st.st_size)} exceeds the limit of {_mib(MAX_SIGNAL_FILE_BYTES)} "
+            f"{where}: file size {_mib(size)} exceeds the limit of {_mib(MAX_SIGNAL_FILE_BYTES)} "
             "for one recording (vibrolab.io.readers.MAX_SIGNAL_FILE_BYTES); split it"
         )
 
