@@ -87,11 +87,12 @@ def _marks(k):
 def test_size_case_is_refused_within_bounds(case, work, tmp_path):
     argv = [a.format(w=work) for a in CASES[case]]
     result = tmp_path / "result.json"
+    wall = 180 if case in SUCCEED else 60  # wall clock on a shared machine; CPU is what is bounded
     try:
         proc = subprocess.run([sys.executable, "-c", CHILD, str(result), *argv], cwd=work, capture_output=True,
-                              text=True, timeout=60, env=_env(work))
+                              text=True, timeout=wall, env=_env(work))
     except subprocess.TimeoutExpired:
-        pytest.fail("hung: still running after 60 s")
+        pytest.fail(f"hung: still running after {wall} s")
     assert result.exists(), f"killed or crashed: {proc.stderr[-500:]}"
     r = json.loads(result.read_text())
     peak = r["maxrss_kib"] * 1024

@@ -90,7 +90,8 @@ def beam(boundary, length, youngs_modulus, density, section, second_moment, area
     sec = _section(section, second_moment, area, nu)
     ends = _flagged(lambda: beam_ends(boundary), {"beam end": "--bc", "boundary": "--bc"})
     if tip_mass:
-        ends = (ends[0], _flagged(lambda: ends[1].with_inertia(mass=tip_mass), {"fixed deflection": "--tip-mass"}))
+        ends = (ends[0], _flagged(lambda: ends[1].with_inertia(mass=tip_mass), {"fixed deflection": "--tip-mass",
+                                                                                 "mass": "--tip-mass"}))
     result = _flagged(lambda: euler_bernoulli_beam(length, youngs_modulus, sec.second_moment, sec.area, density,
                                                    boundary=ends, n_modes=n_modes, n_points=n_points),
                       {"length": "--length", "youngs_modulus": "--E", "density": "--rho"})
