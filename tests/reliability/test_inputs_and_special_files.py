@@ -107,3 +107,23 @@ def test_all_modes_of_a_huge_model_are_refused_with_the_size_and_limit(run_cli):
     assert code == 2 and "400,000,000 mode-shape values" in err and "33,554,432" in err, err
     code, out, err = run_cli("modes", "chain", "--set", "n=20000", "--modes", "1000", "--shapes", "--json")
     assert code == 2 and "error: --shapes asks for 20,000,000" in err and "10,000,000" in err, err
+
+
+def test_an_empty_table_is_written_as_csv(tmp_path, run_cli):
+    """A store with no measurements exports a header-only CSV (it was refused as 'text')."""
+    db = tmp_path / "h.db"
+    assert run_cli("monitor", "init", "--db", db)[0] == 0
+    code, out, err = run_cli("monitor", "export", "--format", "csv", "-o", tmp_path / "m.csv", "--db", db)
+    assert code == 0, err
+    assert (tmp_path / "m.csv").read_text().count("\n") <= 1
+
+
+def test_the_sniffer_keeps_text_and_csv_apart(tmp_path):
+    from vibrolab.io.output import sniff
+
+    cases = {"a,b,c\n": "CSV", "a,b\n1,2\n": "CSV", "x = [1, 2]\n": "text", "Hello, world\n": "text",
+             "# Report\n\nvibrolab, 2026\n": "text", "": None}
+    for i, (text, kind) in enumerate(cases.items()):
+        p = tmp_path / f"f{i}"
+        p.write_text(text)
+        assert sniff(p) == kind, (text, sniff(p))

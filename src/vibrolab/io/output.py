@@ -176,9 +176,13 @@ def sniff(path) -> str | None:
     if t[:1] in "{[" and _is_json(path):
         return "JSON"
     lines = [ln for ln in t.splitlines()[:3] if ln.strip()]
+    if not lines:
+        return None  # empty: any text suffix fits (an empty table, an empty note)
     if len(lines) >= 2 and " = " not in lines[0] and lines[0].count(",") > 0 \
             and lines[0].count(",") == lines[1].count(","):
         return "CSV"
+    if len(lines) == 1 and "," in lines[0] and " " not in lines[0].strip() and "=" not in lines[0]:
+        return "CSV"  # a header without rows (a table of zero measurements)
     return "text"
 
 
