@@ -99,9 +99,23 @@ def test_every_request_is_answered_with_field_level_errors(socket, msg):
     errors = result["errors"]
     assert all(isinstance(k, str) and _one_line(v) for k, v in errors.items()), errors
     params = msg["state"].get("params") if isinstance(msg["state"], dict) else None
-    for name in params if isinstance(params, dict) else ():  # a refused parameter is named as its own field
-        if name not in {row.get("name") for row in result.get("parameters", []) if isinstance(row, dict)}:
-            assert name in errors or "params" in errors, (name, errors)
+    known = {row.get("name") for row in result.get("parameters", []) if isinstance(row, dict)}
+    for name, value in params.items() if isinstance(params, dict) else ():  # a refused value: its own field
+        if name not in known or _never_a_value(value):
+            assert name in errors or "params" in errors, (name, value, errors)
+
+
+BAD = {"", " ", "nan", "inf", "-inf", "kg", "Hz", "9**9**9", "10**400", "1,5", "2,5 Hz", "\x00", "nan Hz", "1e400",
+       "<script>alert(1)</script>", "1 Hz Hz", "'", "%s%n", "1e", "--", "-", ":", "::"}
+
+
+def _never_a_value(v) -> bool:
+    """Values no parameter accepts: non-numbers, non-finite numbers, the clearly malformed strings."""
+    if isinstance(v, bool) or v is None or isinstance(v, (list, dict)):
+        return True
+    if isinstance(v, float):
+        return v != v or v in (float("inf"), float("-inf"))
+    return isinstance(v, str) and v in BAD
 
 
 @pytest.mark.parametrize("raw", ["", "{", "[]", "null", "1e999", '"x"', json.dumps({"id": 1, "state": "x" * 200_000}),
