@@ -132,6 +132,21 @@ def require_size(count, name: str, limit: int = MAX_ELEMENTS, *, what: str = "va
     return n
 
 
+def dask_client(scheduler, *, name: str = "scheduler", error=ParameterError):
+    """``(client, own)`` for a Dask scheduler address (``tcp://host:8786``) or a ``distributed.Client``:
+    a malformed address or a failed connection is one ``error`` naming ``name``, never a traceback."""
+    from distributed import Client
+
+    if hasattr(scheduler, "submit"):
+        return scheduler, False
+    if not isinstance(scheduler, str) or "://" not in scheduler or not scheduler.rsplit(":", 1)[-1].isdigit():
+        raise error(f"{name} {str(scheduler)[:100]!r}: expected a Dask scheduler address like tcp://host:8786")
+    try:
+        return Client(scheduler, timeout="10s"), True
+    except (OSError, ValueError, TimeoutError) as exc:
+        raise error(f"{name} {scheduler}: cannot connect ({exc})") from None
+
+
 def parse_toml(raw, where: str, *, error=ParameterError) -> dict:
     """Parse TOML text or bytes from a user file; every failure is one ``error`` naming ``where``.
 

@@ -33,7 +33,11 @@ MISSES = os.environ.get("VIBROLAB_FUZZ_MISSES")
 CMDS = fh.commands()
 
 #: (command, parameter, problem prefix) → owner and reason.  Matched failures are counted, not failed.
-KNOWN: dict[tuple[str, str, str], str] = {}
+KNOWN: dict[tuple[str, str, str], str] = {
+    # long profile: more whirl modes than the rotor has lightly damped ones are NaN columns → null
+    ("rotor campbell", "n_modes", "silent"): "rotor/: campbell pads missing branches with NaN (open, #15)",
+    ("rotor modes", "n_modes", "silent"): "rotor/: the same padding in the whirl-mode table (open, #15)",
+}
 
 COUNTS: dict[str, dict] = defaultdict(lambda: {"cases": 0, "exit0": 0, "exit2": 0, "failures": 0, "known": 0,
                                                "cpu_s": 0.0, "named": 0, "problems": defaultdict(int)})

@@ -127,3 +127,17 @@ def test_the_sniffer_keeps_text_and_csv_apart(tmp_path):
         p = tmp_path / f"f{i}"
         p.write_text(text)
         assert sniff(p) == kind, (text, sniff(p))
+
+
+@pytest.mark.parametrize("argv", [
+    ["batch", str(ROOT / "examples" / "batch_sdof_sweep.toml"), "-q", "--scheduler", "0.0 furlong"],
+    ["monitor", "ingest", str(MODEL), "-m", "x", "-p", "y", "--scheduler", "0.0 furlong", "--db", "{db}"],
+])
+def test_a_malformed_scheduler_address_is_a_one_line_error(argv, run_cli, tmp_path):
+    db = tmp_path / "h.db"
+    if argv[0] == "monitor":
+        assert run_cli("monitor", "init", "--db", db)[0] == 0
+        (tmp_path / "m.toml").write_text('[machine]\nname = "x"\n[[shaft]]\nname = "s"\nspeed = "10 Hz"\n')
+        assert run_cli("monitor", "add-machine", tmp_path / "m.toml", "--db", db)[0] == 0, "machine"
+    code, out, err = run_cli(*[a.replace("{db}", str(db)) for a in argv])
+    assert code == 2 and "scheduler '0.0 furlong': expected a Dask scheduler address" in err, err

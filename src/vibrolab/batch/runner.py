@@ -251,16 +251,12 @@ def _execute_pool(spec, chunks, todo, workers, retries: int = 2):
 
 def _execute_dask(spec, chunks, todo, scheduler):
     try:
-        from distributed import Client, as_completed
+        from distributed import as_completed
     except ImportError:
         raise BatchError("scheduler needs dask.distributed: pip install 'vibrolab[batch]'") from None
-    own = not hasattr(scheduler, "submit")
-    if own and (not isinstance(scheduler, str) or "://" not in scheduler or not scheduler.rsplit(":", 1)[-1].isdigit()):
-        raise BatchError(f"scheduler {scheduler!r}: expected a Dask scheduler address like tcp://host:8786")
-    try:
-        client = Client(scheduler, timeout="10s") if own else scheduler
-    except (OSError, ValueError, TimeoutError) as exc:
-        raise BatchError(f"scheduler {scheduler}: cannot connect ({exc})") from None
+    from ..validation import dask_client
+
+    client, own = dask_client(scheduler, error=BatchError)
     try:
         spec_f = client.scatter(spec, broadcast=True)
         futs = {client.submit(run_chunk, spec_f, chunks[i], key=f"vibrolab-{spec.fingerprint}-{i}", pure=False): i for i in todo}

@@ -34,8 +34,14 @@ def runup(path, channel, tach, fs, ppr, orders, revolutions, kind, as_json, plot
         ks = tuple(float(k) for k in orders.split(","))
     except ValueError:
         raise click.BadParameter(f"expected numbers separated by commas, got {orders!r}", param_hint="--orders") from None
-    res = runup_analysis(vib.data[0], tac.data[0], vib.fs, pulses_per_rev=ppr, orders=ks, revolutions_per_block=revolutions,
-                         units=str(vib.units[0]) if vib.units else "")
+    from ..exceptions import SignalError
+
+    try:
+        res = runup_analysis(vib.data[0], tac.data[0], vib.fs, pulses_per_rev=ppr, orders=ks,
+                             revolutions_per_block=revolutions, units=str(vib.units[0]) if vib.units else "")
+    except SignalError as exc:  # the library names its fields; say the flags they came from
+        text = str(exc).replace("pulses_per_rev=", "--ppr ").replace("revolutions_per_block", "--revolutions")
+        raise SignalError(text.replace("orders must", "--orders must")) from None
     if as_json:
         emit_json(res.to_dict())
     else:

@@ -162,17 +162,19 @@ def _run_one(args):
 def _execute(jobs, workers: int, scheduler):
     if scheduler is not None:
         try:
-            from distributed import Client
+            import distributed  # noqa: F401
         except ImportError:
             raise HistoryError("a Dask scheduler needs dask.distributed: pip install 'vibrolab[batch]'") from None
-        client = Client(scheduler, timeout="10s") if isinstance(scheduler, str) else scheduler
+        from ..validation import dask_client
+
+        client, own = dask_client(scheduler, error=HistoryError)
         try:
             from distributed import as_completed
 
             for fut in as_completed(client.map(_run_one, jobs, pure=False)):
                 yield fut.result()
         finally:
-            if isinstance(scheduler, str):
+            if own:
                 client.close()
         return
     if workers <= 1 or len(jobs) <= 1:

@@ -129,7 +129,8 @@ def runup_analysis(x, tach, fs: float, *, pulses_per_rev: int = 1, orders=(1,), 
     pulse_angle = TWO_PI / ppr * np.arange(pulses.size)
     n_rev = int(pulse_angle[-1] / TWO_PI)
     if n_rev < 2 * nrev:
-        raise SignalError(f"run-up: only {n_rev} shaft revolutions between the tach pulses; need at least {2 * nrev}")
+        raise SignalError(f"run-up: only {n_rev} shaft revolutions between the tach pulses at "
+                          f"pulses_per_rev={ppr}; need at least {2 * nrev} (2 × revolutions_per_block)")
     theta = np.arange(n_rev * spr) * (TWO_PI / spr)
     t_theta = CubicSpline(pulse_angle, pulses)(theta)
     x_theta = CubicSpline(t, x)(t_theta)
