@@ -90,6 +90,18 @@ def register_input(path) -> None:
     _remember(path)
 
 
+def input_ids() -> frozenset:
+    """The (device, inode) of every input recorded so far: a worker process returns them to the
+    parent, whose audit hook never saw the worker's reads (:func:`add_input_ids`)."""
+    return frozenset(_S.inputs)
+
+
+def add_input_ids(ids) -> None:
+    """Record inputs read by a worker process of this run (ids from its :func:`input_ids`)."""
+    if _S.depth:
+        _S.inputs.update(ids)
+
+
 @contextmanager
 def guarded(*, overwrite: bool = False):
     """Apply the overwrite policy to every file written inside the block (nests)."""
@@ -164,9 +176,13 @@ def sniff(path) -> str | None:
     if t[:1] in "{[" and _is_json(path):
         return "JSON"
     lines = [ln for ln in t.splitlines()[:3] if ln.strip()]
+    if not lines:
+        return None  # empty: any text suffix fits (an empty table, an empty note)
     if len(lines) >= 2 and " = " not in lines[0] and lines[0].count(",") > 0 \
             and lines[0].count(",") == lines[1].count(","):
         return "CSV"
+    if len(lines) == 1 and "," in lines[0] and " " not in lines[0].strip() and "=" not in lines[0]:
+        return "CSV"  # a header without rows (a table of zero measurements)
     return "text"
 
 

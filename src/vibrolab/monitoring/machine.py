@@ -510,10 +510,11 @@ def load_machine(path) -> Machine:
     >>> machine.shaft_speed_hz("output")           # 25 Hz × 35/70
     12.5
     """
-    from ..validation import parse_toml
+    from ..validation import parse_toml, read_user_bytes
 
     path = Path(path)
-    data = parse_toml(path.read_bytes(), path.name, error=ModelError)
+    raw = read_user_bytes(path, where=str(path), what="machine file", error=ModelError)
+    data = parse_toml(raw, path.name, error=ModelError)
     return _machine_from_dict(data, path.name)
 
 
