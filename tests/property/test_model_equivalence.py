@@ -31,7 +31,7 @@ import warnings
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, given, reject, settings
 from hypothesis import strategies as st
 
 import vibrolab
@@ -272,7 +272,14 @@ def singular_with_base(d):
         return False
     Li = np.linalg.inv(np.linalg.cholesky(h["M"]))
     w2 = np.linalg.eigvalsh(Li @ h["K"] @ Li.T)
-    return bool(w2.min() <= 1e-10 * max(w2.max(), 1e-300))
+    ratio = w2.min() / max(w2.max(), 1e-300)
+    # A float eigenvalue cannot tell a rigid-body mode from a very soft one: a draw with a
+    # stiffness contrast near 1e10 (a 10 N/m spring beside 1e8 N·m/rad ones) is regular, yet
+    # its ratio lies near any fixed threshold.  Decide only where the ratio is unambiguous
+    # (rigid modes give ~1e-16, regular draws > 1e-8) and reject the draws in between.
+    if 1e-13 < ratio < 1e-8:
+        reject()
+    return bool(ratio <= 1e-13)
 
 
 def assert_same(a, b, what, rtol):

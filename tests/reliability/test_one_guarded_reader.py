@@ -8,6 +8,7 @@ routed through the guarded reader and listed.
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
@@ -38,11 +39,24 @@ NOT_USER_FILES = {
 }
 
 
+def _code_lines(path: Path) -> str:
+    """The module's code without comments and docstrings (a docstring example that writes a
+    temporary file is not a read of a user's file)."""
+    source = path.read_text(encoding="utf-8")
+    lines = source.splitlines()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+                for i in range(first.lineno - 1, first.end_lineno):
+                    lines[i] = ""
+    return "\n".join(ln for ln in lines if not ln.lstrip().startswith("#") and "webbrowser.open" not in ln)
+
+
 def test_every_file_read_is_guarded_or_not_a_users_file():
     found = set()
     for path in SRC.rglob("*.py"):
-        text = "\n".join(ln for ln in path.read_text(encoding="utf-8").splitlines()
-                         if not ln.lstrip().startswith("#") and "webbrowser.open" not in ln)
+        text = _code_lines(path)
         if READ.search(text):
             found.add(path.relative_to(SRC).as_posix())
     unknown = found - set(GUARDED) - set(NOT_USER_FILES)

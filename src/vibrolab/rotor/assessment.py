@@ -57,7 +57,7 @@ def critical_speed_check(rotor: Rotor, low: float, high: float, *, operating=Non
     never starts at Ω = 0; the margins are those of the response peaks against ``operating``
     (minimum, maximum continuous speed, rad/s) when it is given.
     """
-    node = default_unbalance_node(rotor) if unbalance_node is None else rotor.node_index(unbalance_node, where="unbalance plane")
+    node = default_unbalance_node(rotor) if unbalance_node is None else rotor.node_index(unbalance_node, where="unbalance_node (the unbalance plane)")
     probe = node if probe is None else rotor.node_index(probe, where="probe")
     cd = campbell(rotor, np.linspace(low, high, points), n_modes=n_modes, orders=orders)
     resp = unbalance_response(rotor, [(node, CHECK_UNBALANCE, 0.0)], np.linspace(max(low, 1e-3 * high), high, response_points),
