@@ -20,17 +20,14 @@ def test_every_library_model_reports(name):
     from vibrolab.io.model_file import load_model
     from vibrolab import library
 
-    if library.get_entry(name).category == "structures":  # see tests/continuous/test_beam_models.py
-        pytest.skip("beam FE models: the report's time step resolves the highest (axial) FE mode, "
-                    "minutes per model; a coarse beam report is tested in tests/continuous")
-
+    frame = library.get_entry(name).category == "structures"  # beam FE models: drawn as frames
     system = load_model(name)
     rep = build_report(system, progress=False)
     html = rep.to_html()
     rep.close()
     for section in ("Summary", "Model", "Equations of motion", "Modes", "Frequency response", "Time response"):
         assert f">{section}</h2>" in html
-    assert 'class="schematic"' in html and "NaN" not in html
+    assert ('class="frame-schematic"' if frame else 'class="schematic"') in html and "NaN" not in html
 
 
 def test_rigid_body_modes_read_correctly():

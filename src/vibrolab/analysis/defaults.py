@@ -11,10 +11,22 @@ make when the user gives no time step, duration or frequency band:
 * frequency range: a decade below the lowest to a factor three above the highest non-zero
   natural frequency, log-spaced (0.1–100 Hz when every mode is rigid).
 
-The frequencies are those of *all* modes: for models up to :data:`MAX_DENSE_DOFS` dofs every
-eigenvalue of K φ = ω² M φ (Rao, *Mechanical Vibrations*, 6th ed., §6.10); beyond, the lowest
-from ARPACK shift-invert and the highest from ARPACK's largest-algebraic eigenvalue (Lehoucq,
-Sorensen & Yang, *ARPACK Users' Guide*, §3), so a stiff mode high up is never missed.
+For a lumped model the frequencies are those of *all* modes: every eigenvalue of
+K φ = ω² M φ (Rao, *Mechanical Vibrations*, 6th ed., §6.10).
+
+For a finite-element model (beam elements, ``metadata["frame"]``, or more than
+:data:`MODES_ALL_UP_TO_DOFS` dofs) the highest FE modes are mesh artefacts far above anything a
+default excitation reaches (the axial modes of a steel strip sit at tens of kHz), and resolving
+them made a beam model's report take minutes.  There the time step and band follow the modes
+that matter (:func:`modes_that_matter`): the lowest :data:`KEPT_MODES` elastic modes and every
+mode below :data:`EXCITATION_REACH` × the highest excitation frequency.  A harmonic force at
+f_exc drives a mode at f_r ≫ f_exc quasi-statically (dynamic amplification 1/(1 − r²) → 1 for
+r = f_exc/f_r → 0), which the static (residual-flexibility) correction of the discarded modes
+restores (Craig & Kurdila, *Fundamentals of Structural Dynamics*, 2nd ed., §14.3,
+mode-acceleration method; :mod:`vibrolab.analysis.truncated_frf`).  Above
+:data:`MODES_ALL_UP_TO_DOFS` dofs only the lowest :data:`DEFAULT_MODES_AT_SIZE` modes are computed
+(ARPACK shift-invert, Lehoucq, Sorensen & Yang, *ARPACK Users' Guide*, §3), more when the
+excitation reaches beyond them.  :class:`ModeSelection` says what was kept.
 """
 
 from __future__ import annotations
@@ -42,6 +54,12 @@ MODES_ALL_UP_TO_DOFS = 300
 DEFAULT_MODES_AT_SIZE = 20
 #: Up to this size every eigenvalue comes from one dense/tridiagonal solve.
 MAX_DENSE_DOFS = 1500
+#: FE models: the default time step and band resolve the lowest KEPT_MODES elastic modes and every
+#: mode below EXCITATION_REACH × the highest excitation frequency (module docstring).
+KEPT_MODES = 10
+EXCITATION_REACH = 3.0
+#: At size, the modes computed grow (doubling) to cover the excitation's reach, up to this many.
+MAX_MODES_AT_SIZE = 320
 #: Relative size under which a natural frequency counts as a rigid-body mode.
 RIGID_RELATIVE = 1e-9
 #: ... and the same test on ω² (the one modal analysis uses: ω² ≤ 1e-13 · the largest)
@@ -83,6 +101,101 @@ def _extreme_eigenvalues(system) -> np.ndarray:
     return np.concatenate([low, high])
 
 
+def is_fe_model(system) -> bool:
+    """A finite-element model: beam elements (``metadata["frame"]``) or more than
+    :data:`MODES_ALL_UP_TO_DOFS` dofs (the module docstring)."""
+    meta = system.metadata if isinstance(system.metadata, dict) else {}
+    return "frame" in meta or system.n_dof > MODES_ALL_UP_TO_DOFS
+
+
+@dataclass(frozen=True)
+class ModeSelection:
+    """The natural frequencies (Hz, elastic, ascending) that set a default time step and band.
+
+    ``n_computed`` modes were computed (every mode when it equals ``n_dof``; ``sparse`` when by
+    ARPACK), ``frequencies_hz`` are the ``n_kept`` that matter; ``cutoff_hz`` is the frequency
+    below which modes were kept (None: none left out)."""
+
+    frequencies_hz: np.ndarray
+    n_computed: int
+    n_dof: int
+    cutoff_hz: float | None = None
+    sparse: bool = False
+    n_rigid: int = 0
+
+    @property
+    def n_kept(self) -> int:
+        return int(self.frequencies_hz.size)
+
+    @property
+    def truncated(self) -> bool:
+        return self.n_kept + self.n_rigid < self.n_dof
+
+    @property
+    def n_modes(self) -> int:
+        """Modes (rigid ones included) a modal solution on the kept set uses."""
+        return self.n_kept + self.n_rigid
+
+    def note(self) -> str:
+        """One sentence on what was kept (empty for a lumped model where every mode counts)."""
+        if not self.truncated:
+            return ""
+        f = self.frequencies_hz
+        top = f"{f[-1]:.4g} Hz" if f.size else "—"
+        how = (f"the lowest {self.n_computed} of {self.n_dof} modes computed by the sparse solver (ARPACK); "
+               if self.sparse else "")
+        return (f"Modal truncation: {how}{self.n_kept} elastic mode(s) up to {top} kept "
+                f"(the lowest {KEPT_MODES} and every mode below {EXCITATION_REACH:g}× the excitation frequency); "
+                f"the time step and band resolve these, the {self.n_dof - self.n_modes} higher mode(s) "
+                "respond quasi-statically (static correction).")
+
+    def to_dict(self) -> dict:
+        return {"kept_frequencies_hz": [float(x) for x in self.frequencies_hz], "n_kept": self.n_kept,
+                "n_computed": self.n_computed, "n_dof": self.n_dof, "n_rigid": self.n_rigid,
+                "cutoff_hz": self.cutoff_hz, "sparse": self.sparse, "note": self.note()}
+
+
+def modes_that_matter(system, *, excitation_frequency_hz: float | None = None) -> ModeSelection:
+    """The modes a default time step and band resolve: every elastic mode of a lumped model; of an
+    FE model (:func:`is_fe_model`) the lowest :data:`KEPT_MODES` and all below
+    :data:`EXCITATION_REACH` × ``excitation_frequency_hz`` (module docstring)."""
+    f_exc = _excitation_hz(excitation_frequency_hz)
+    n = system.n_dof
+    if not is_fe_model(system):
+        fn = natural_frequencies_hz(system)
+        return ModeSelection(fn, n, n, None, False, n - fn.size)
+    if n <= MODES_ALL_UP_TO_DOFS:
+        fn, n_comp, sparse = natural_frequencies_hz(system), n, False
+        n_rigid = n - fn.size
+    else:
+        k = DEFAULT_MODES_AT_SIZE
+        while True:
+            fn, n_rigid = _lowest_hz(system, min(k, n - 2))
+            if fn.size == 0 or fn[-1] >= EXCITATION_REACH * f_exc or k >= min(MAX_MODES_AT_SIZE, n - 2):
+                break
+            k *= 2
+        n_comp, sparse = min(k, n - 2), True
+    cutoff = max(float(fn[min(KEPT_MODES, fn.size) - 1]) if fn.size else 0.0, EXCITATION_REACH * f_exc)
+    kept = fn[fn <= cutoff * (1 + 1e-12)]
+    return ModeSelection(kept, n_comp, n, cutoff if kept.size < fn.size or n_comp < n else None, sparse, n_rigid)
+
+
+def _lowest_hz(system, k: int):
+    """(elastic frequencies in Hz, number of rigid modes) of the lowest ``k`` modes (sparse solver)."""
+    from .eigen import real_modes
+
+    w2, _, _ = real_modes(system, k)
+    w2 = np.clip(np.asarray(w2, dtype=float), 0.0, None)
+    rigid = w2 <= RIGID_RELATIVE_W2 * max(float(w2.max(initial=0.0)), 1e-300) if w2.size > 1 else np.zeros(w2.size, bool)
+    return np.sort(np.sqrt(w2[~rigid])) / TWO_PI, int(rigid.sum())
+
+
+def _in_play(system, excitation_frequency_hz=None, selection: ModeSelection | None = None) -> np.ndarray:
+    """The natural frequencies (Hz) a default resolves (:func:`modes_that_matter`)."""
+    sel = selection if selection is not None else modes_that_matter(system, excitation_frequency_hz=excitation_frequency_hz)
+    return sel.frequencies_hz
+
+
 def _excitation_hz(value) -> float:
     if value is None:
         return 0.0
@@ -93,21 +206,23 @@ def _excitation_hz(value) -> float:
 
 
 def default_time_step(system, *, excitation_frequency_hz: float | None = None) -> float:
-    """dt (s): a twentieth of the period of the highest natural or excitation frequency."""
-    fn = natural_frequencies_hz(system)
+    """dt (s): a twentieth of the period of the highest natural frequency in play
+    (:func:`modes_that_matter`) or of the excitation frequency."""
+    fn = _in_play(system, excitation_frequency_hz)
     top = max(float(fn[-1]) if fn.size else 0.0, _excitation_hz(excitation_frequency_hz))
     return 1.0 / (SAMPLES_PER_PERIOD * top) if top > 0 else RIGID_TIME_STEP_S
 
 
 def default_duration(system) -> float:
     """Simulated time (s): ten periods of the lowest non-zero mode (1 s if all are rigid)."""
-    fn = natural_frequencies_hz(system)
+    fn = _in_play(system)
     return PERIODS_OF_MODE_1 / float(fn[0]) if fn.size else RIGID_DURATION_S
 
 
-def default_frequency_range_hz(system) -> tuple[float, float]:
-    """(f_min, f_max) in Hz: a decade below the lowest, three times the highest mode."""
-    fn = natural_frequencies_hz(system)
+def default_frequency_range_hz(system, *, selection: ModeSelection | None = None) -> tuple[float, float]:
+    """(f_min, f_max) in Hz: a decade below the lowest, three times the highest mode in play
+    (:func:`modes_that_matter`, or ``selection``)."""
+    fn = _in_play(system, selection=selection)
     if fn.size == 0:
         return RIGID_BAND_HZ
     return float(fn[0]) / 10.0, float(fn[-1]) * 3.0
@@ -136,20 +251,22 @@ class TimeGrid:
 
 
 def time_grid(system, *, duration: float | None = None, time_step: float | None = None,
-              excitation_frequency_hz: float | None = None) -> TimeGrid:
-    """Fill in the missing ``duration`` / ``time_step`` (s).  A defaulted step is shortened so
-    that the grid ends exactly at the duration.  Errors name the fields ``duration`` and
-    ``time_step``."""
+              excitation_frequency_hz: float | None = None, selection: ModeSelection | None = None) -> TimeGrid:
+    """Fill in the missing ``duration`` / ``time_step`` (s) from the modes in play
+    (:func:`modes_that_matter`, or ``selection``).  A defaulted step is shortened so that the grid
+    ends exactly at the duration.  Errors name the fields ``duration`` and ``time_step``."""
     notes = []
     f_exc = _excitation_hz(excitation_frequency_hz)
     default_dt = time_step is None
     if default_dt or duration is None:
-        fn = natural_frequencies_hz(system)
+        sel = selection if selection is not None else modes_that_matter(system, excitation_frequency_hz=f_exc)
+        fn = sel.frequencies_hz
         f_top = float(fn[-1]) if fn.size else 0.0
     if default_dt:
         top = max(f_top, f_exc)
         time_step = 1.0 / (SAMPLES_PER_PERIOD * top) if top > 0 else RIGID_TIME_STEP_S
-        why = "the excitation" if f_exc >= f_top else "the highest mode"
+        why = ("the excitation" if f_exc >= f_top else
+               f"the highest mode kept (mode {fn.size}, {f_top:.4g} Hz)" if sel.truncated else "the highest mode")
         notes.append(f"dt = {time_step:.4g} s (a period of {why} / {SAMPLES_PER_PERIOD})")
     if duration is None:
         duration = PERIODS_OF_MODE_1 / float(fn[0]) if fn.size else RIGID_DURATION_S

@@ -22,7 +22,17 @@ and batch choose alike:
 * ride numbers (vehicles): ISO 8608 class C road (geometric-mean PSD) at 20 m/s,
   frequency-domain :func:`vibrolab.vehicle.ride.ride_random`;
 * symbolic equations: :func:`vibrolab.symbolic.cache.equation_lines` (Lagrange derivation,
-  cached per model), None above 12 dofs or for models it does not derive.
+  cached per model), None above 12 dofs, for FE models (beam elements come as matrices) or for
+  models it does not derive.
+
+Finite-element models (:func:`~vibrolab.analysis.defaults.is_fe_model`: beam elements, or more
+than 300 dofs) keep the modes that matter (:func:`~vibrolab.analysis.defaults.modes_that_matter`,
+``modes_kept`` says which): the modes shown are those, the time grid and band resolve them, the
+frequency response is the exact one up to 300 dofs and the truncated one with static correction
+above (:func:`~vibrolab.analysis.truncated_frf.truncated_frequency_response`); the time response
+is the truncated modal one with static correction
+(:func:`~vibrolab.analysis.modal_reduction.truncated_time_response`) at the dofs shown; a beam
+model's channels are its force dof and the translations of its named nodes.
 """
 
 from __future__ import annotations
@@ -74,6 +84,7 @@ class ModelOverview:
     ride: object = None
     equations: tuple | None = None
     notes: tuple = ()
+    modes_kept: object = None
 
     def to_dict(self) -> dict:
         return {
@@ -87,6 +98,7 @@ class ModelOverview:
             "ride": None if self.ride is None else self.ride.to_dict(),
             "equations": None if self.equations is None else list(self.equations[1]),
             "notes": list(self.notes),
+            "modes_kept": None if self.modes_kept is None else self.modes_kept.to_dict(),
         }
 
     def summary(self) -> str:
@@ -113,25 +125,41 @@ def model_kind(system) -> str:
 def model_overview(system, *, ride: bool = True, equations: bool = True) -> ModelOverview:
     """Modes, frequency response, default time response, ride numbers (vehicles) and symbolic
     equations of ``system`` (see the module docstring).  ``ride``/``equations`` False skip those."""
-    from .frequency import frequency_response
+    from .defaults import is_fe_model as sel_fe, modes_that_matter
     from .modal import modal_analysis
 
     kind = model_kind(system)
+    sel = modes_that_matter(system, excitation_frequency_hz=system.metadata.get("forcing_frequency_hz"))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        modes = modal_analysis(system)
+        modes = modal_analysis(system, n_modes=sel.n_modes if sel.truncated else None)
     mode_warnings = tuple(sorted({str(w.message) for w in caught}))
     inputs, outputs = frf_channels(system, kind)
-    frf = frequency_response(system, overview_frequencies_hz(system, modes), inputs=inputs, outputs=outputs,
-                             quantity="receptance")
-    response, excitation, base, notes = default_time_response(system, kind, modes)
+    frf = _overview_frf(system, overview_frequencies_hz(system, modes, selection=sel), inputs, outputs, sel)
+    response, excitation, base, notes = default_time_response(system, kind, modes, selection=sel)
     metrics = ride_numbers(system) if ride and kind == "vehicle" else None
     eqs = None
-    if equations and system.n_dof <= MAX_SYMBOLIC_DOFS:
+    if equations and system.n_dof <= MAX_SYMBOLIC_DOFS and not sel_fe(system):
         from ..symbolic.cache import equation_lines
 
         eqs = equation_lines(system)
-    return ModelOverview(system.name, kind, modes, mode_warnings, frf, response, excitation, base, metrics, eqs, notes)
+    notes = ((sel.note(),) if sel.truncated else ()) + tuple(notes)
+    return ModelOverview(system.name, kind, modes, mode_warnings, frf, response, excitation, base, metrics, eqs, notes,
+                         sel if sel.truncated else None)
+
+
+def _overview_frf(system, f, inputs, outputs, sel):
+    """The exact receptance, or above :data:`~vibrolab.analysis.defaults.MODES_ALL_UP_TO_DOFS` dofs
+    the truncated one on the kept modes (static correction unless there is a rigid-body mode)."""
+    from .defaults import MODES_ALL_UP_TO_DOFS
+    from .frequency import frequency_response
+
+    if sel.truncated and system.n_dof > MODES_ALL_UP_TO_DOFS:
+        from .truncated_frf import truncated_frequency_response
+
+        return truncated_frequency_response(system, f, n_modes=sel.n_modes, inputs=inputs, outputs=outputs,
+                                            quantity="receptance", static_correction=sel.n_rigid == 0)
+    return frequency_response(system, f, inputs=inputs, outputs=outputs, quantity="receptance")
 
 
 def frf_channels(system, kind: str) -> tuple[list, list]:
@@ -146,17 +174,21 @@ def frf_channels(system, kind: str) -> tuple[list, list]:
                 outs.append(el)
         return [system.bases[0]], outs
     dof = meta.get("default_force_dof") or system.dofs[-1 if kind != "forced" else 0]
+    if "frame" in meta:  # a beam model: the force dof and the translations of the named nodes
+        named = [d for d in system.dofs if d.rsplit(".", 1)[0] in meta["frame"].get("nodes", {})
+                 and d.rsplit(".", 1)[1] in ("ux", "uy", "uz")]
+        return [dof], list(dict.fromkeys([dof] + named))[:4]
     return [dof], list(system.dofs[:4])
 
 
-def overview_frequencies_hz(system, modes=None) -> np.ndarray:
+def overview_frequencies_hz(system, modes=None, *, selection=None) -> np.ndarray:
     """The default band of :mod:`.defaults` (a decade below the lowest to three times the
     highest mode), :data:`FRF_POINTS` log-spaced points.  With ``modes`` the lower end is never
     below a decade under the lowest *elastic* mode of the modal analysis, whose rigid-body test
     is exact (a free model's numerically tiny ω of a rigid mode is not a mode to resolve)."""
     from .defaults import default_frequency_range_hz
 
-    lo, hi = default_frequency_range_hz(system)
+    lo, hi = default_frequency_range_hz(system, selection=selection)
     if modes is not None:
         f1 = _first_mode_hz(modes, default=None)
         if f1 is not None:
@@ -164,14 +196,15 @@ def overview_frequencies_hz(system, modes=None) -> np.ndarray:
     return np.logspace(math.log10(lo), math.log10(hi), FRF_POINTS)
 
 
-def _grid(system, modes, excitation_hz=None, min_duration: float = 0.0):
+def _grid(system, modes, excitation_hz=None, min_duration: float = 0.0, selection=None):
     """Time samples on the default grid (ten periods of the lowest elastic mode of ``modes``),
     at least ``min_duration`` long and capped (module docstring); notes on what was changed."""
     from .defaults import PERIODS_OF_MODE_1, time_grid
 
     f1 = _first_mode_hz(modes, default=None)
     g = time_grid(system, excitation_frequency_hz=excitation_hz,
-                  duration=None if f1 is None else PERIODS_OF_MODE_1 / f1)
+                  duration=None if f1 is None else PERIODS_OF_MODE_1 / f1,
+                  selection=selection if selection is not None and selection.truncated else None)
     duration, dt, notes = max(g.duration, min_duration), g.time_step, list(g.notes)
     if duration > MAX_DURATION_S:
         duration = MAX_DURATION_S
@@ -189,39 +222,46 @@ def _first_mode_hz(modes, default=1.0):
     return float(f.min()) if f.size else default
 
 
-def _simulate(system, t, **inputs):
-    """Exact time response, by the path that is cheaper at this size (:data:`REFERENCE_PATH_LIMIT`)."""
+def _simulate(system, t, selection=None, shown=None, **inputs):
+    """Exact time response, by the path that is cheaper at this size (:data:`REFERENCE_PATH_LIMIT`);
+    for an FE model the truncated modal one at the ``shown`` dofs (module docstring)."""
     from .time import simulate
 
+    if selection is not None and selection.truncated:
+        from .modal_reduction import truncated_time_response
+
+        return truncated_time_response(system, t, n_modes=selection.n_modes, dofs=shown, **inputs)
     small = system.n_dof * t.size <= REFERENCE_PATH_LIMIT and system.n_dof <= MAX_SYMBOLIC_DOFS
     return simulate(system, t, method="reference" if small else "exact", **inputs)
 
 
-def default_time_response(system, kind: str, modes):
+def default_time_response(system, kind: str, modes, *, selection=None):
     """(TimeResponse, description, base motion {base: array}, notes) — the module docstring's
     default excitation on the default grid."""
 
     meta = system.metadata
+    shown = [d for d in frf_channels(system, kind)[1] if d in system.dofs] or list(system.dofs[:6])
+    sel = dict(selection=selection, shown=shown)
     if system.bases:
         xs = [float((meta.get("road_inputs") or {}).get(b, {}).get("x", 0.0)) for b in system.bases]
         # the whole bump passes every input, then a second for the response to show
         crossing = BUMP_DELAY_S + (max(xs) - min(xs) + BUMP_LENGTH_M) / BUMP_SPEED_M_S + 1.0
-        t, notes = _grid(system, modes, min_duration=crossing)
+        t, notes = _grid(system, modes, min_duration=crossing, selection=selection)
         base = bump_inputs(system, t, warn=kind == "vehicle")
         desc = (f"Cosine bump {BUMP_HEIGHT_M * 1000:.0f} mm high, {BUMP_LENGTH_M:.1f} m long, crossed at "
                 f"{BUMP_SPEED_M_S:.0f} m/s" + (" (rear inputs delayed by wheelbase/speed)" if len(system.bases) > 1 else "")
                 + ".")
-        return _simulate(system, t, base=base), desc, base, notes
+        return _simulate(system, t, base=base, **sel), desc, base, notes
     if kind == "forced" and meta.get("default_force_dof"):
         dof = meta["default_force_dof"]
         force = float(meta.get("force_amplitude_n", 100.0))
         f_exc = float(meta.get("forcing_frequency_hz", 0.8 * _first_mode_hz(modes)))
-        t, notes = _grid(system, modes, excitation_hz=f_exc)
-        res = _simulate(system, t, forces={dof: force * np.sin(2 * math.pi * f_exc * t)})
+        t, notes = _grid(system, modes, excitation_hz=f_exc, selection=selection)
+        res = _simulate(system, t, forces={dof: force * np.sin(2 * math.pi * f_exc * t)}, **sel)
         desc = f"Harmonic force {force:g} N at {f_exc:.3g} Hz on {dof}, starting from rest (transient + steady state)."
         return res, desc, {}, notes
-    t, notes = _grid(system, modes)
-    res = _simulate(system, t, initial_displacement={system.dofs[-1]: 1e-3})
+    t, notes = _grid(system, modes, selection=selection)
+    res = _simulate(system, t, initial_displacement={system.dofs[-1]: 1e-3}, **sel)
     desc = f"Free response from an initial displacement of 1 mm (or 1 mrad) of {system.dofs[-1]}."
     return res, desc, {}, notes
 

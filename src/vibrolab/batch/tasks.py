@@ -128,8 +128,12 @@ def _sdof(spec, chunk):
 def _modes(spec, params):
     from ..analysis.modal import modal_analysis
 
+    from ..analysis.defaults import default_mode_count
+
     n = int(spec.options.get("n_modes", 6))
-    res = modal_analysis(_model(spec, params))
+    system = _model(spec, params)
+    at_size = default_mode_count(system.n_dof)  # above 300 dofs: the lowest modes by the sparse solver
+    res = modal_analysis(system, n_modes=None if at_size is None else max(at_size, n))
     return {**_flatten("natural_frequencies_hz", res.natural_frequencies_hz, n), **_flatten("damping_ratios", res.damping_ratios, n)}
 
 

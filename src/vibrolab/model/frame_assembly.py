@@ -85,7 +85,11 @@ def assemble_frame(frame) -> System:
                       "beams": [{"name": b.name, "start": b.start, "end": b.end, "n_elements": b.n_elements,
                                  "theory": b.theory, "mass": b.mass, "section": b.section.to_dict()}
                                 for b in frame.beams],
-                      "supports": dict(frame.supports)}}
+                      "supports": dict(frame.supports),
+                      # point parts, for drawings (report schematic): [node, kg, kg·m²], [dof, dof | None, value]
+                      "masses": [[node, float(m), float(j)] for node, m, j in frame.masses],
+                      "springs": [[a, b, float(k)] for a, b, k in frame.springs],
+                      "dampers": [[a, b, float(c)] for a, b, c in frame.dampers]}}
     return system.replace(metadata=meta)
 
 

@@ -118,14 +118,15 @@ def _node_motion(system, shape, name):
 
 def plot_frame_modes(result, *, system, ax=None, max_modes: int = 4, scale: float = 0.12, **style):
     """Mode shapes of a beam model drawn on its geometry: the undeformed frame in grey and each
-    mode's deflected shape (largest node motion ``scale`` × the frame size)."""
-    import matplotlib.pyplot as plt
+    mode's deflected shape (largest node motion ``scale`` × the frame size).  Without ``ax`` a
+    pyplot-free Figure, one panel per mode."""
+    from matplotlib.figure import Figure
 
     pos, chains = frame_geometry(system)
     n = min(max_modes, result.n_modes)
     if ax is None:
-        fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.2), squeeze=False)
-        axes = axes.ravel()
+        fig = Figure(figsize=(min(3.2 * n, 14), 3.2))
+        axes = fig.subplots(1, n, squeeze=False).ravel()
     else:
         fig, axes = ax.figure, [ax] * n
     pts = np.array(list(pos.values()))

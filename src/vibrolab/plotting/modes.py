@@ -66,6 +66,10 @@ def real_display_shapes(result) -> np.ndarray:
     return (shapes * rot).real
 
 
+#: Above this many dofs :func:`plot_mode_bars` draws each shape as a filled line, not bars.
+MAX_BARS = 40
+
+
 def plot_mode_bars(result, *, ax=None, max_modes: int = 8):
     """Each mode shape (unit maximum) as horizontal bars against the dof labels, one panel per
     mode titled with its frequency (the report's mode figure).  ``ax``: one Axes (the modes as
@@ -83,13 +87,17 @@ def plot_mode_bars(result, *, ax=None, max_modes: int = 8):
         ax.legend(fontsize=7)
         return ax.figure
     if ax is None:
-        fig, grid = _figure(1, max(n_modes, 1), figsize=(min(2.3 * max(n_modes, 1), 14), 2.6 + 0.12 * n_dof), sharey=True)
+        fig, grid = _figure(1, max(n_modes, 1), figsize=(min(2.3 * max(n_modes, 1), 14), 2.6 + 0.12 * min(n_dof, MAX_BARS)),
+                            sharey=True)
         axes = list(grid[0])
     else:
         axes = list(ax)
         fig = axes[0].figure
     for j, a in zip(range(n_modes), axes):
-        a.barh(range(n_dof), shapes[:, j], color="#1f6feb")
+        if n_dof > MAX_BARS:  # one bar patch per dof is slow to draw: a line through the dofs instead
+            a.fill_betweenx(np.arange(n_dof), 0.0, shapes[:, j], color="#1f6feb", lw=0.8)
+        else:
+            a.barh(range(n_dof), shapes[:, j], color="#1f6feb")
         a.set_title(f"{fhz[j]:.3g} Hz", fontsize=9)
         _bar_axes(a, n_dof, labels)
         a.set_xticks([-1, 0, 1])
@@ -101,8 +109,11 @@ def plot_mode_bars(result, *, ax=None, max_modes: int = 8):
 def _bar_axes(a, n_dof, labels):
     a.axvline(0, color="k", lw=0.6)
     a.set_xlim(-1.1, 1.1)
-    a.set_yticks(range(n_dof))
-    a.set_yticklabels(labels, fontsize=8)
+    if n_dof <= MAX_BARS:
+        a.set_yticks(range(n_dof))
+        a.set_yticklabels(labels, fontsize=8)
+    else:
+        a.set_ylabel("dof index", fontsize=8)
     if not a.yaxis_inverted():
         a.invert_yaxis()
 

@@ -62,15 +62,36 @@ def plot_model_time_response(overview, *, ax=None, max_dofs: int = 6):
     a_in, a_out = (axes[0], axes[-1]) if base and len(axes) > 1 else (None, axes[-1])
     if a_in is not None:
         for b, u in base.items():
-            a_in.plot(res.time, np.asarray(u) * 1000, label=plain(b))
+            a_in.plot(*envelope(res.time, np.asarray(u) * 1000), label=plain(b))
         a_in.set_ylabel("base input (mm)")
-        a_in.legend(fontsize=8)
+        a_in.legend(fontsize=8, loc="upper right")
         a_in.grid(alpha=0.3)
     disp = np.asarray(res.displacement)
     for i, d in enumerate(res.dofs[:max_dofs]):
-        a_out.plot(res.time, disp[i] * 1000, label=plain(d))
+        a_out.plot(*envelope(res.time, disp[i] * 1000), label=plain(d))
     a_out.set_ylabel("response (mm | mrad)")
     a_out.set_xlabel("time (s)")
-    a_out.legend(fontsize=8)
+    a_out.legend(fontsize=8, loc="upper right")
     a_out.grid(alpha=0.3)
     return fig
+
+
+#: Above this many samples a plotted line is reduced to its min/max per pixel-wide bucket.
+MAX_PLOT_POINTS = 4000
+
+
+def envelope(t, y, n_buckets: int = MAX_PLOT_POINTS // 2):
+    """(t, y) to plot: unchanged up to :data:`MAX_PLOT_POINTS` samples, else the minimum and the
+    maximum of each of ``n_buckets`` equal runs of samples in time order (the drawn line covers
+    the same band as every sample would, at a fraction of the drawing cost)."""
+    import numpy as np
+
+    t, y = np.asarray(t), np.asarray(y)
+    if t.size <= MAX_PLOT_POINTS:
+        return t, y
+    edges = np.linspace(0, t.size, n_buckets + 1).astype(int)
+    i_lo = np.array([a + int(np.argmin(y[a:b])) for a, b in zip(edges[:-1], edges[1:])])
+    i_hi = np.array([a + int(np.argmax(y[a:b])) for a, b in zip(edges[:-1], edges[1:])])
+    first = i_lo <= i_hi  # keep each pair in time order
+    idx = np.where(first[:, None], np.stack([i_lo, i_hi], 1), np.stack([i_hi, i_lo], 1)).ravel()
+    return t[idx], y[idx]

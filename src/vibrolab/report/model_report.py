@@ -17,9 +17,11 @@ import numpy as np
 from ..model.parameters import parameter_unit
 from .equations import equation_lines, symbolic_lines  # noqa: F401  (equation_lines: public here too)
 from .html import Report, escape, json_script
-from . import schematic
+from . import frame_schematic, schematic
 
 SQRT2 = math.sqrt(2.0)
+#: Lumped models above this many dofs get no schematic (unreadable, and slow to lay out).
+MAX_SCHEMATIC_DOFS = 60
 STEPS = ("analysis", "schematic", "equations", "modes", "frequency response", "time response", "summary")
 
 
@@ -54,24 +56,38 @@ def _model_section(rep, system, ov):
     from ..plotting.modes import real_display_shapes
 
     modes = ov.modes
-    lay = schematic.layout(system)
     model = rep.section("Model")
     options = "".join(f'<option value="{j}">mode {j + 1}: {f:.4g} Hz</option>'
                       for j, f in enumerate(modes.natural_frequencies_hz))
-    payload = schematic.animation_payload(real_display_shapes(modes), modes.natural_frequencies_hz, lay, system)
-    model.raw(
-        '<div class="figure">'
-        f'<div class="controls">Animate <select id="schematic-select">{options}</select> '
-        '<button id="schematic-toggle">Pause</button></div>'
-        f"{schematic.to_svg(lay)}"
-        f'{json_script("schematic-modes", payload)}'
-        '<div class="caption">Schematic generated from the model: blue zig-zags are springs, '
-        "orange pots are dampers, hatching is ground, wavy lines are prescribed base inputs. "
-        "The animation shows the selected mode shape (exaggerated).</div></div>",
-    )
-    rep.script(schematic.ANIMATION_JS)
-    # the Markdown form has no live SVG: a matplotlib drawing, made only if Markdown is written
-    model.figure(lambda: schematic.figure(lay), "Schematic", name="schematic", formats=("markdown",))
+    controls = (f'<div class="controls">Animate <select id="schematic-select">{options}</select> '
+                '<button id="schematic-toggle">Pause</button></div>')
+    if frame_schematic.is_frame(system):
+        payload = frame_schematic.animation_payload(system, real_display_shapes(modes), modes.natural_frequencies_hz)
+        model.raw(
+            f'<div class="figure">{controls}{frame_schematic.frame_svg(system)}'
+            f'{json_script("schematic-modes", payload)}'
+            '<div class="caption">Schematic generated from the model: beams at their geometry (dark lines, '
+            "one point per element node), supports (hatched: clamped, triangle: pinned, on wheels: roller, "
+            "guide: sliding), point masses as squares, springs as blue zig-zags and dampers as orange pots. "
+            "The animation shows the selected mode shape (exaggerated).</div></div>")
+        rep.script(frame_schematic.FRAME_JS)
+        model.figure(lambda: frame_schematic.figure(system), "Schematic", name="schematic", formats=("markdown",))
+    elif system.n_dof > MAX_SCHEMATIC_DOFS:
+        model.paragraph(f"{system.n_dof} dofs: too many to draw as a schematic (at most {MAX_SCHEMATIC_DOFS}).")
+    else:
+        lay = schematic.layout(system)
+        payload = schematic.animation_payload(real_display_shapes(modes), modes.natural_frequencies_hz, lay, system)
+        model.raw(
+            f'<div class="figure">{controls}'
+            f"{schematic.to_svg(lay)}"
+            f'{json_script("schematic-modes", payload)}'
+            '<div class="caption">Schematic generated from the model: blue zig-zags are springs, '
+            "orange pots are dampers, hatching is ground, wavy lines are prescribed base inputs. "
+            "The animation shows the selected mode shape (exaggerated).</div></div>",
+        )
+        rep.script(schematic.ANIMATION_JS)
+        # the Markdown form has no live SVG: a matplotlib drawing, made only if Markdown is written
+        model.figure(lambda: schematic.figure(lay), "Schematic", name="schematic", formats=("markdown",))
     params = [(k, f"{v:.6g}", parameter_unit(system, k, pretty=True)) for k, v in system.parameters.items()]
     if params:
         model.table(["parameter", "value", "unit"], params, caption="Parameters (SI)")
@@ -119,9 +135,17 @@ def _modes_section(rep, system, ov):
         zeta = modes.damping_ratios[j]
         rows.append([j + 1, f"{modes.natural_frequencies_hz[j]:.4g}", f"{modes.natural_frequencies[j]:.4g}",
                      "–" if not np.isfinite(zeta) else f"{zeta:.4f}", dom])
+    if ov.modes_kept is not None:
+        sec.paragraph(ov.modes_kept.note())
     sec.table(["mode", "f (Hz)", "ω (rad/s)", "ζ", "largest motion"], rows,
               caption="Natural frequencies" + (" (complex modes: damping is non-proportional)" if modes.is_complex else ""))
-    sec.figure(plot_mode_bars(modes), "Mode shapes, normalised to unit maximum", name="modes")
+    if frame_schematic.is_frame(system):
+        from ..plotting.continuous import plot_frame_modes
+
+        sec.figure(plot_frame_modes(modes, system=system, max_modes=4), "Mode shapes on the frame (grey: undeformed)",
+                   name="modes")
+    else:
+        sec.figure(plot_mode_bars(modes), "Mode shapes, normalised to unit maximum", name="modes")
 
 
 def _frf_section(rep, ov):
@@ -130,7 +154,10 @@ def _frf_section(rep, ov):
     frf = ov.frf
     sec = rep.section("Frequency response")
     sec.paragraph(f"{frf.quantity.capitalize()} from {', '.join(frf.inputs)} to {', '.join(frf.outputs)}; "
-                  "vertical lines mark the undamped natural frequencies.")
+                  "vertical lines mark the undamped natural frequencies."
+                  + (f" Modal truncation: the lowest {frf.method.split('-')[2].split('+')[0]} modes"
+                     + (" with the static correction of the rest." if frf.method.endswith("+static") else ".")
+                     if str(frf.method).startswith("modal-truncated") else ""))
     fig = plot_frequency_response(frf, resonances_hz=ov.modes.natural_frequencies_hz, label_resonances=False,
                                   minor_ticks=False)
     sec.figure(fig, "Frequency response magnitude and phase", name="frf")
@@ -141,6 +168,9 @@ def _time_section(rep, ov):
 
     sec = rep.section("Time response")
     sec.paragraph(ov.excitation)
+    note = (ov.time_response.info or {}).get("note") if ov.time_response.method == "modal-truncated" else None
+    if note:
+        sec.paragraph(f"Computed from {note} (modal superposition); the {len(ov.time_response.dofs)} dof(s) shown.")
     sec.figure(plot_model_time_response(ov), ov.excitation, name="time")
 
 
