@@ -80,19 +80,45 @@ def rigid_body_mode_count(system) -> int:
 
 
 def _components_from_table(system, table, keep) -> int:
-    import scipy.sparse as sp
-    from scipy.sparse.csgraph import connected_components
-
     n = system.n_dof
     ptr, idx = table.g_ptr, table.g_idx
     counts = ptr[keep + 1] - ptr[keep]
     two = keep[counts == 2]
-    graph = sp.coo_matrix((np.ones(two.size), (idx[ptr[two]], idx[ptr[two] + 1])), shape=(n, n))
     grounded_dofs = idx[ptr[keep[counts == 1]]]
-    ncomp, lab = connected_components(graph, directed=False)
+    ncomp, lab = _connected(n, idx[ptr[two]], idx[ptr[two] + 1])
     grounded = np.zeros(ncomp, bool)
     grounded[lab[grounded_dofs]] = True
     return int(np.sum(~grounded))
+
+
+#: Up to this many edges connected groups come from a union-find here (no scipy.sparse.csgraph
+#: import, ~0.1 s of a small model's load); beyond, from scipy's compiled connected_components.
+UNION_FIND_MAX_EDGES = 2000
+
+
+def _connected(n: int, a, b):
+    """(number of groups, group label per dof) of the undirected graph with edges a[i]–b[i]."""
+    a, b = np.asarray(a, dtype=int), np.asarray(b, dtype=int)
+    if a.size > UNION_FIND_MAX_EDGES:
+        import scipy.sparse as sp
+        from scipy.sparse.csgraph import connected_components
+
+        return connected_components(sp.coo_matrix((np.ones(a.size), (a, b)), shape=(n, n)), directed=False)
+    parent = list(range(n))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in zip(a.tolist(), b.tolist()):
+        ri, rj = root(i), root(j)
+        if ri != rj:
+            parent[ri] = rj
+    roots = [root(i) for i in range(n)]
+    labels = {r: k for k, r in enumerate(dict.fromkeys(roots))}
+    return len(labels), np.array([labels[r] for r in roots], dtype=int)
 
 
 def free_components(system, springs=None) -> int:

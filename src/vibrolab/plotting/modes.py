@@ -186,7 +186,26 @@ def plot_frequency_response(response, ax=None, *, resonances_hz=None, output=Non
     else:
         ax_mag.set_xlabel("frequency [Hz]")
     if not minor_ticks:
+        from matplotlib.ticker import FuncFormatter
+
         for a in (ax_mag, ax_ph):
             if a is not None:
                 a.minorticks_off()
+        # decade labels as plain text (10⁻⁶): the default ones are typeset by mathtext, most
+        # of the drawing time of a small log–log figure
+        ax_mag.xaxis.set_major_formatter(FuncFormatter(decade_label))
+        ax_mag.yaxis.set_major_formatter(FuncFormatter(decade_label))
     return fig
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def decade_label(value, _pos=None) -> str:
+    """A log-axis tick label in plain Unicode: 10ⁿ at decades, the %g number elsewhere."""
+    if not value > 0:
+        return ""
+    e = np.log10(value)
+    if abs(e - round(e)) < 1e-9:
+        return "10" + str(int(round(e))).translate(_SUPERSCRIPT)
+    return f"{value:g}"

@@ -76,6 +76,8 @@ def equation_lines(system, *, method: str = "lagrange"):
         return _MEMORY[key]
     lines = _read(key)
     if lines is None:
+        lines = _shipped().get(key)
+    if lines is None:
         from ..exceptions import VibrolabError
         from .equations import equations_of_motion
 
@@ -105,6 +107,30 @@ def _read(key: str):
 def _write(key: str, lines) -> None:
     if lines is not None:
         write_json(f"eom-{key}.json", {"format": FORMAT, "key": key, "latex": list(lines[0]), "plain": list(lines[1])})
+
+
+#: Derivations of the library models at their default parameters, made by
+#: ``python -m vibrolab.symbolic.library_eom`` and shipped with the package, so a first report of
+#: a library model reads them instead of importing SymPy and deriving (issue #20).  Keyed like the
+#: disk cache (the key includes the version and every value): a model that differs in anything
+#: is derived as before.
+SHIPPED = "eom_library.json"
+_SHIPPED: dict = {}
+
+
+def _shipped() -> dict:
+    if not _SHIPPED:
+        import json
+        from pathlib import Path
+
+        try:
+            data = json.loads((Path(__file__).resolve().parent.parent / "data" / SHIPPED).read_text(encoding="utf-8"))
+            entries = {k: (tuple(v["latex"]), tuple(v["plain"])) for k, v in data["entries"].items()} \
+                if data.get("format") == FORMAT else {}
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            entries = {}
+        _SHIPPED.update(entries or {"": None})
+    return _SHIPPED
 
 
 def clear_memory() -> None:
