@@ -61,3 +61,23 @@ def test_report_renders_in_chromium(browser, tmp_path, run_cli, model):
     shots = Path(os.environ.get("VIBROLAB_SCREENSHOTS", tmp_path))
     shots.mkdir(parents=True, exist_ok=True)
     browser.save_screenshot(str(shots / f"report_{model}.png"))
+
+
+@pytest.mark.browser
+def test_frame_report_animates_in_chromium(browser, tmp_path, run_cli):
+    """A beam model: the frame schematic's members move with the selected mode, no console errors."""
+    out = tmp_path / "portal.html"
+    code, stdout, err = run_cli("report", "portal-frame", "--out", out, "--quiet")
+    assert code == 0, err
+    browser.get(out.as_uri())
+    time.sleep(1.5)
+    logs = [e for e in browser.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
+    assert logs == [], logs
+    get = "return document.querySelector('svg.frame-schematic .member').getAttribute('points')"
+    frames1, pts1 = browser.execute_script("return window.vibrolabAnimations.schematic.state.frames"), browser.execute_script(get)
+    time.sleep(0.6)
+    frames2, pts2 = browser.execute_script("return window.vibrolabAnimations.schematic.state.frames"), browser.execute_script(get)
+    assert frames2 > frames1 > 0 and pts1 != pts2  # the members deform
+    browser.execute_script("document.getElementById('schematic-select').value = '2';"
+                           "document.getElementById('schematic-select').dispatchEvent(new Event('change'))")
+    assert browser.execute_script("return window.vibrolabAnimations.schematic.state.mode") == 2
