@@ -22,6 +22,8 @@ from . import frame_schematic, schematic
 SQRT2 = math.sqrt(2.0)
 #: Lumped models above this many dofs get no schematic (unreadable, and slow to lay out).
 MAX_SCHEMATIC_DOFS = 60
+#: Rows of the parameter table (a chain of thousands of masses has thousands of parameters).
+MAX_PARAMETER_ROWS = 60
 STEPS = ("analysis", "schematic", "equations", "modes", "frequency response", "time response", "summary")
 
 
@@ -88,9 +90,12 @@ def _model_section(rep, system, ov):
         rep.script(schematic.ANIMATION_JS)
         # the Markdown form has no live SVG: a matplotlib drawing, made only if Markdown is written
         model.figure(lambda: schematic.figure(lay), "Schematic", name="schematic", formats=("markdown",))
-    params = [(k, f"{v:.6g}", parameter_unit(system, k, pretty=True)) for k, v in system.parameters.items()]
+    shown = list(system.parameters.items())[:MAX_PARAMETER_ROWS]
+    params = [(k, f"{v:.6g}", parameter_unit(system, k, pretty=True)) for k, v in shown]
     if params:
-        model.table(["parameter", "value", "unit"], params, caption="Parameters (SI)")
+        more = len(system.parameters) - len(shown)
+        model.table(["parameter", "value", "unit"], params,
+                    caption="Parameters (SI)" + (f"; the first {len(shown)} of {len(system.parameters)}" if more else ""))
     if system.n_dof > 12:
         model.paragraph(f"M, C and K are {system.n_dof}×{system.n_dof}; too large to tabulate here.")
         return
