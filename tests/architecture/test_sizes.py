@@ -1,5 +1,7 @@
 """Small modules with one idea (issue 23): no module of ``src/vibrolab`` over 600 lines and no
-function or method over 80 lines (``def`` line to last line, decorators not counted), read with
+function or method over 80 lines of code (``def`` line to last line, decorators and the
+function's own docstring not counted: a numpydoc docstring of a public function runs 40–70
+lines, and the rule is about the code's size, not its documentation), read with
 ``ast`` (nothing is imported).  Only generated tables may be exempt, each with its reason in
 :data:`EXEMPT`; ``test_checker_*`` run the same checker on a tiny synthetic tree, so the rule can
 fail."""
@@ -30,10 +32,26 @@ def oversized(root: Path, *, max_module: int = MAX_MODULE_LINES, max_function: i
             found.append(f"{rel}: {n} lines (at most {max_module})")
         for node in ast.walk(ast.parse(text, filename=str(path))):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                length = node.end_lineno - node.lineno + 1
+                length = node.end_lineno - node.lineno + 1 - _docstring_lines(node)
                 if length > max_function and f"{rel}::{node.name}" not in exempt:
                     found.append(f"{rel}:{node.lineno} {node.name}: {length} lines (at most {max_function})")
     return found
+
+
+def _docstring_lines(node) -> int:
+    first = node.body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        return first.end_lineno - first.lineno + 1
+    return 0
+
+
+def test_checker_does_not_count_the_docstring(tmp_path):
+    doc = '    """Summary.\n' + "    text\n" * 20 + '    """\n'
+    body = "\n".join(f"    x{i} = {i}" for i in range(9))
+    (tmp_path / "doc.py").write_text("def documented():\n" + doc + body + "\n    return 0\n")
+    assert oversized(tmp_path, max_module=100, max_function=11, exempt={}) == []
+    assert oversized(tmp_path, max_module=100, max_function=10, exempt={}) == [
+        "doc.py:1 documented: 11 lines (at most 10)"]
 
 
 def test_no_module_or_function_too_long():

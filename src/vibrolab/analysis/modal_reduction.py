@@ -35,7 +35,7 @@ def _modal_damping(system, phi) -> np.ndarray:
 
 def _static_columns(system, B, w2, phi):
     """G B = K⁻¹ B − Φ Ω⁻² Φᵀ B (the residual flexibility of the discarded modes)."""
-    from .truncated_frf import _static_solve
+    from .modal_basis import _static_solve
 
     return _static_solve(system.stiffness_matrix, B) - phi @ ((phi.T @ B) / w2[:, None])
 
