@@ -11,7 +11,7 @@ import scipy.linalg as sla
 from vibrolab import library
 from vibrolab.analysis.defaults import (KEPT_MODES, SAMPLES_PER_PERIOD, default_frequency_range_hz, modes_that_matter,
                                         time_grid)
-from vibrolab.analysis.modal_reduction import truncated_time_response
+from vibrolab.analysis.modal_reduction import reduced_time_response
 
 
 @pytest.fixture(scope="module")
@@ -79,9 +79,9 @@ def test_truncated_time_response_with_static_correction(cantilever):
     ref = np.asarray(full.displacement)[[cantilever.dofs.index(d) for d in dofs]]
     err = {}
     for sc in (True, False):
-        r = truncated_time_response(cantilever, t, n_modes=3, forces={"tip.uy": force}, dofs=dofs, static_correction=sc)
+        r = reduced_time_response(cantilever, t, n_modes=3, forces={"tip.uy": force}, dofs=dofs, static_correction=sc)
         err[sc] = np.abs(r.displacement - ref).max() / np.abs(ref).max()
     assert err[True] < 5e-6 and err[False] > 10 * err[True]  # measured 6.4e-7 and 3.5e-5
-    r = truncated_time_response(cantilever, t, n_modes=10, forces={"tip.uy": force}, dofs=dofs)
+    r = reduced_time_response(cantilever, t, n_modes=10, forces={"tip.uy": force}, dofs=dofs)
     assert np.abs(r.displacement - ref).max() < 1e-7 * np.abs(ref).max()  # measured 1.1e-8
     assert r.info["static_correction"] and r.dofs == tuple(dofs)

@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..validation import require_int
-from .eigen import real_modes
 
 
 def _modal_damping(system, phi) -> np.ndarray:
@@ -33,21 +32,18 @@ def _modal_damping(system, phi) -> np.ndarray:
     return 0.5 * (Cm + Cm.T)
 
 
-def _static_columns(system, B, w2, phi):
-    """G B = K⁻¹ B − Φ Ω⁻² Φᵀ B (the residual flexibility of the discarded modes)."""
-    from .modal_basis import _static_solve
-
-    return _static_solve(system.stiffness_matrix, B) - phi @ ((phi.T @ B) / w2[:, None])
-
-
-def truncated_time_response(system, time, *, n_modes, forces=None, base=None, initial_displacement=None,
+def reduced_time_response(system, time, *, n_modes, forces=None, base=None, initial_displacement=None,
                             dofs=None, static_correction: bool = True):
     """Displacement, velocity and acceleration at ``dofs`` (default: all) of ``system`` from its
     lowest ``n_modes`` modes (module docstring).  ``forces`` {dof: array (N)}, ``base``
     {base: displacement array (m)}, ``initial_displacement`` {dof: value}.  The static
     correction needs a restrained model (no rigid-body mode); it is skipped, and the note says
     so, when there is one.  Non-proportional damping
-    couples the modal equations through ΦᵀCΦ; they are then solved in state space.  Returns a :class:`~vibrolab.analysis.time_response.TimeResponse`."""
+    couples the modal equations through ΦᵀCΦ; they are then solved in state space.  Returns a :class:`~vibrolab.analysis.time_response.TimeResponse`.
+
+    The general case (base motion, initial displacement, non-proportional damping) of
+    :func:`vibrolab.analysis.truncated_time.truncated_time_response`, on the same
+    :class:`~vibrolab.analysis.modal_basis.ModalBasis` (modes and residual flexibility)."""
     from ..model.system import System
     from .time import simulate
     from .time_response import TimeResponse
@@ -57,8 +53,10 @@ def truncated_time_response(system, time, *, n_modes, forces=None, base=None, in
     index = {d: i for i, d in enumerate(system.dofs)}
     dofs = list(system.dofs if dofs is None else dofs)
     rows = np.array([index[d] for d in dofs], dtype=int)
-    w2, phi, _ = real_modes(system, n_modes)
-    w2 = np.clip(w2, 0.0, None)
+    from .modal_basis import modal_basis
+
+    basis = modal_basis(system, n_modes)
+    w2, phi = np.clip(basis.omega2, 0.0, None), basis.shapes
     labels = [f"mode {r + 1}" for r in range(w2.size)]
     Kb = np.asarray(system.base_stiffness) if system.bases else None
     Cb = np.asarray(system.base_damping) if system.bases else None
@@ -84,11 +82,14 @@ def truncated_time_response(system, time, *, n_modes, forces=None, base=None, in
     rigid = bool(np.any(w2 <= 1e-13 * max(float(w2.max()), 1e-300)))
     corrected = static_correction and not rigid and n_modes < system.n_dof and (F is not None or base)
     if corrected:
+        import scipy.sparse as sp
+
+        R = sp.csr_matrix((np.ones(rows.size), (np.arange(rows.size), rows)), shape=(rows.size, system.n_dof))
         if F is not None:
-            disp = disp + _static_columns(system, B, w2, phi)[rows] @ F
+            disp = disp + basis.residual_flexibility(R, B) @ F
         if base:
             U = np.array([np.asarray(base[b], dtype=float) for b in system.bases])
-            disp = disp + _static_columns(system, Kb, w2, phi)[rows] @ U
+            disp = disp + basis.residual_flexibility(R, Kb) @ U
     note = (f"{w2.size} of {system.n_dof} modes" + (", static correction of the rest" if corrected else
             ", no static correction (rigid-body mode)" if rigid and static_correction else ""))
     kinds = tuple(system.dof_kinds[i] for i in rows) if system.dof_kinds else ()
@@ -97,4 +98,4 @@ def truncated_time_response(system, time, *, n_modes, forces=None, base=None, in
                         info={"n_modes": int(w2.size), "static_correction": bool(corrected), "note": note})
 
 
-__all__ = ["truncated_time_response"]
+__all__ = ["reduced_time_response"]

@@ -31,7 +31,7 @@ than 300 dofs) keep the modes that matter (:func:`~vibrolab.analysis.defaults.mo
 frequency response is the exact one up to 300 dofs and the truncated one with static correction
 above (:func:`~vibrolab.analysis.truncated_frf.truncated_frequency_response`); the time response
 is the truncated modal one with static correction
-(:func:`~vibrolab.analysis.modal_reduction.truncated_time_response`) at the dofs shown; a beam
+(:func:`~vibrolab.analysis.modal_reduction.reduced_time_response`) at the dofs shown; a beam
 model's channels are its force dof and the translations of its named nodes.
 """
 
@@ -228,9 +228,9 @@ def _simulate(system, t, selection=None, shown=None, **inputs):
     from .time import simulate
 
     if selection is not None and selection.truncated:
-        from .modal_reduction import truncated_time_response
+        from .modal_reduction import reduced_time_response
 
-        return truncated_time_response(system, t, n_modes=selection.n_modes, dofs=shown, **inputs)
+        return reduced_time_response(system, t, n_modes=selection.n_modes, dofs=shown, **inputs)
     small = system.n_dof * t.size <= REFERENCE_PATH_LIMIT and system.n_dof <= MAX_SYMBOLIC_DOFS
     return simulate(system, t, method="reference" if small else "exact", **inputs)
 
