@@ -36,6 +36,7 @@ NOT_USER_FILES = {
     "cli/simulate.py": "writes (a temporary output file)",
     "io/output.py": "the overwrite policy reading outputs it checks and its own record",
     "monitoring/severity.py": "package data (iso_severity.toml)",
+    "symbolic/cache.py": "package data (the shipped equations of the library models, eom_library.json)",
 }
 
 
