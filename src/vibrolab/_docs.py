@@ -15,6 +15,22 @@ FRAGMENTS: dict[str, str] = {
     A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.""",
     "signal_fs": """fs : float, optional
     Sampling rate, Hz (needed for an array).""",
+    "signal_detrend": """detrend : str or bool, optional
+    ``"constant"``, ``"linear"`` or False.""",
+    "signal_channels_units": """channels, units : optional
+    Names and units for an array.""",
+    "signal_window": """window : str, optional
+    Segment window (default Hann).""",
+    "frf_input": """frf : FRFEstimate or array_like
+    An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
+    (n_outputs, n_f) with ``frequency_hz``.
+frequency_hz : (n_f,) array_like, optional
+    Hz, for an array ``frf``.""",
+    "frf_near_hz": """near_hz : float, optional
+    Approximate resonance, Hz (default: the largest peak in the band).""",
+    "modal_fit_returns": """ModalFit
+    ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
+    (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.""",
 }
 
 _PLACEHOLDER = re.compile(r"^(?P<indent>[ \t]*)%\((?P<name>\w+)\)s[ \t]*$", re.M)
@@ -23,7 +39,8 @@ _PLACEHOLDER = re.compile(r"^(?P<indent>[ \t]*)%\((?P<name>\w+)\)s[ \t]*$", re.M
 def fill_doc(obj=None, /, **extra):
     """Decorator: replace each ``%(name)s`` line of ``obj.__doc__`` by its fragment.
 
-    ``extra`` adds fragments for one module (``@fill_doc(rotor=ROTOR_DOC)``).  An unknown name
+    ``extra`` adds fragments for one module (``@fill_doc(rotor=ROTOR_DOC)``); a fragment may name
+    other fragments on lines of their own (expanded in turn).  An unknown name
     raises KeyError at import, so a typo cannot reach the docs.  Docstrings stripped by
     ``python -OO`` are left as they are.
     """
@@ -32,10 +49,18 @@ def fill_doc(obj=None, /, **extra):
     def fill(target):
         doc = target.__doc__
         if doc:
-            target.__doc__ = _PLACEHOLDER.sub(lambda m: _indent(fragments[m["name"]], m["indent"]), doc)
+            target.__doc__ = _expand(doc, fragments)
         return target
 
     return fill(obj) if obj is not None else fill
+
+
+def _expand(text: str, fragments: dict[str, str], depth: int = 0) -> str:
+    """``text`` with every placeholder line replaced; a fragment may itself hold placeholders."""
+    if depth > 8:
+        raise RecursionError("fill_doc: fragments nest more than 8 deep (a fragment names itself?)")
+    return _PLACEHOLDER.sub(lambda m: _indent(_expand(fragments[m["name"]], fragments, depth + 1), m["indent"]),
+                            text)
 
 
 def _indent(text: str, indent: str) -> str:

@@ -23,6 +23,7 @@ import numpy as np
 from ..exceptions import SignalError
 from .record import require_variance
 from ._input import as_channels
+from .._docs import fill_doc
 
 __all__ = ["Features", "features", "rms", "peak", "peak_to_peak", "crest_factor", "kurtosis", "skewness"]
 
@@ -128,17 +129,15 @@ class Features:
         return pd.DataFrame(cols, index=pd.Index(list(self.channels), name="channel"))
 
 
+@fill_doc
 def features(x, fs=None, *, channels=None, units=None) -> Features:
     """Time-domain condition indicators of every channel: mean, r.m.s., peak, crest factor, ...
 
     Parameters
     ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
-    channels, units : optional
-        Names and units for an array.
+    %(signal_x)s
+    %(signal_fs)s
+    %(signal_channels_units)s
 
     Returns
     -------

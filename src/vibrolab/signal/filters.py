@@ -15,6 +15,7 @@ import numpy as np
 
 from ..exceptions import SignalError
 from ._input import as_channels
+from .._docs import fill_doc
 
 __all__ = ["bandpass", "lowpass", "highpass", "filter_signal", "decimate"]
 
@@ -72,15 +73,14 @@ def highpass(x, fs=None, cutoff_hz=None, *, order: int = 4):
     return filter_signal(x, fs, kind="highpass", low_hz=cutoff_hz, order=order)
 
 
+@fill_doc
 def bandpass(x, fs=None, low_hz=None, high_hz=None, *, order: int = 4):
     """Zero-phase Butterworth band-pass filter.
 
     Parameters
     ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
+    %(signal_x)s
+    %(signal_fs)s
     low_hz, high_hz : float
         Band edges, Hz (0 < low_hz < high_hz < fs/2).
     order : int, optional

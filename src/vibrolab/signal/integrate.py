@@ -17,6 +17,7 @@ import numpy as np
 
 from ..exceptions import SignalError
 from ._input import as_channels
+from .._docs import fill_doc
 
 __all__ = ["integrate", "integrate_spectrum", "differentiate", "acceleration_to_velocity", "acceleration_to_displacement",
            "velocity_to_displacement"]
@@ -24,6 +25,43 @@ __all__ = ["integrate", "integrate_spectrum", "differentiate", "acceleration_to_
 _UNIT_UP = {"m/s^2": "m/s", "m/s**2": "m/s", "m/s²": "m/s", "m/s": "m", "mm/s^2": "mm/s", "mm/s": "mm",
             "in/s^2": "in/s", "in/s": "in"}
 _UNIT_DOWN = {v: k for k, v in _UNIT_UP.items() if "**" not in k and "²" not in k}
+
+#: The Parameters, Returns, Raises and Notes of :func:`integrate` and :func:`differentiate`
+#: (one copy: they take the same options and share the method).
+_LINE_SECTIONS = """\
+Parameters
+----------
+%(signal_x)s
+%(signal_fs)s
+order : int, optional
+    1, 2 or 3.
+highpass_hz : float, optional
+    Lines below it are removed (default when integrating: two lines, 2·fs/n — choose it
+    yourself, e.g. below the lowest frequency of interest; when differentiating: none).
+lowpass_hz : float, optional
+    Lines above it are removed.
+%(signal_detrend)s
+pad : bool, optional
+    Zero-pad to twice the length (moves the DFT's wrap-around away from the ends).
+
+Returns
+-------
+Signal or ndarray
+    A Signal for a Signal, its units shifted one step per order along ``"m/s^2"`` →
+    ``"m/s"`` → ``"m"`` (rightwards when integrating, leftwards when differentiating); an
+    array for an array.
+
+Raises
+------
+SignalError
+    Fewer than 4 samples, a bad order, cut-off or detrend.
+
+Notes
+-----
+Each DFT line is divided (integration) or multiplied (differentiation) by (j2πf)^order
+(Brandt & Brincker, "Integrating time signals in frequency domain", *Measurement* 58,
+2014).  Exact for components periodic in the record and above the cut-off."""
+_fill_lines = fill_doc(line_sections=_LINE_SECTIONS)
 
 
 def integrate_spectrum(frequency_hz, spectrum, order: int = 1):
@@ -106,44 +144,12 @@ def _apply(x, fs, order, highpass_hz, lowpass_hz, detrend, pad):
     return x, y, fs, chans, _shift_units(units, order)
 
 
+@_fill_lines
 def integrate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, lowpass_hz: float | None = None,
               detrend="constant", pad: bool = False):
     """Integrate a record ``order`` times in the frequency domain (acceleration → velocity → displacement).
 
-    Parameters
-    ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
-    order : int, optional
-        1, 2 or 3.
-    highpass_hz : float, optional
-        Lines below it are removed (default: two lines, 2·fs/n — choose it yourself, e.g.
-        below the lowest frequency of interest).
-    lowpass_hz : float, optional
-        Lines above it are removed.
-    detrend : str or bool, optional
-        ``"constant"``, ``"linear"`` or False.
-    pad : bool, optional
-        Zero-pad to twice the length (moves the DFT's wrap-around away from the ends).
-
-    Returns
-    -------
-    Signal or ndarray
-        A Signal for a Signal (units shifted ``"m/s^2"`` → ``"m/s"`` → ``"m"``), an array for
-        an array.
-
-    Raises
-    ------
-    SignalError
-        Fewer than 4 samples, a bad order, cut-off or detrend.
-
-    Notes
-    -----
-    Each DFT line is divided (integration) or multiplied (differentiation) by (j2πf)^order
-    (Brandt & Brincker, "Integrating time signals in frequency domain", *Measurement* 58,
-    2014).  Exact for components periodic in the record and above the cut-off.
+    %(line_sections)s
 
     Examples
     --------
@@ -163,44 +169,12 @@ def integrate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, l
     return _wrap(x, y, fs, chans, units)
 
 
+@_fill_lines
 def differentiate(x, fs=None, *, order: int = 1, highpass_hz: float | None = None, lowpass_hz: float | None = None,
                   detrend=False, pad: bool = False):
     """Differentiate a record ``order`` times in the frequency domain (multiply each line by (j2πf)^order).
 
-    Parameters
-    ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
-    order : int, optional
-        1, 2 or 3.
-    highpass_hz : float, optional
-        Lines below it are removed (default: two lines, 2·fs/n — choose it yourself, e.g.
-        below the lowest frequency of interest).
-    lowpass_hz : float, optional
-        Lines above it are removed.
-    detrend : str or bool, optional
-        ``"constant"``, ``"linear"`` or False.
-    pad : bool, optional
-        Zero-pad to twice the length (moves the DFT's wrap-around away from the ends).
-
-    Returns
-    -------
-    Signal or ndarray
-        A Signal for a Signal (units shifted ``"m"`` → ``"m/s"`` → ``"m/s^2"``), an array for
-        an array.
-
-    Raises
-    ------
-    SignalError
-        Fewer than 4 samples, a bad order or cut-off.
-
-    Notes
-    -----
-    Each DFT line is divided (integration) or multiplied (differentiation) by (j2πf)^order
-    (Brandt & Brincker, "Integrating time signals in frequency domain", *Measurement* 58,
-    2014).  Exact for components periodic in the record and above the cut-off.
+    %(line_sections)s
 
     Examples
     --------

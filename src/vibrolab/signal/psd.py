@@ -19,6 +19,7 @@ from ..exceptions import SignalError
 from ._input import as_1d, as_channels, band_mask
 from .spectrum import averaged_spectrum_keys
 from .windows import get_window, parse_window
+from .._docs import fill_doc
 
 __all__ = ["PSD", "Spectrogram", "psd", "spectrogram"]
 
@@ -136,18 +137,16 @@ def _check_overlap_work(n: int, nseg: int, overlap: float, where: str) -> int:
                  error=SignalError)
     return nover
 
+@fill_doc
 def psd(x, fs=None, *, window="hann", n_per_segment=None, overlap=0.5, scaling="density", detrend="constant",
         channels=None, units=None) -> PSD:
     """Power spectral density of a record by Welch's method (one-sided, unit²/Hz).
 
     Parameters
     ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
-    window : str, optional
-        Segment window (default Hann).
+    %(signal_x)s
+    %(signal_fs)s
+    %(signal_window)s
     n_per_segment : int, optional
         Default: a power of two near 1/8 of the record (>= 256 samples), about 15 averages
         at 50 % overlap (≈ ±1 dB scatter on broadband noise).
@@ -155,10 +154,8 @@ def psd(x, fs=None, *, window="hann", n_per_segment=None, overlap=0.5, scaling="
         Fraction in [0, 1).
     scaling : str, optional
         ``"density"`` (unit²/Hz) or ``"spectrum"`` (unit², the mean square of a sine at its line).
-    detrend : str or bool, optional
-        ``"constant"``, ``"linear"`` or False.
-    channels, units : optional
-        Names and units for an array.
+    %(signal_detrend)s
+    %(signal_channels_units)s
 
     Returns
     -------
@@ -251,19 +248,17 @@ class Spectrogram:
                           text_table(rows, headers=["peak frequency", "mean PSD"])]).rstrip()
 
 
+@fill_doc
 def spectrogram(x, fs=None, *, channel=None, window="hann", n_per_segment=None, overlap=0.75) -> Spectrogram:
     """PSD (density) of successive overlapping segments of one channel.
 
     Parameters
     ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
+    %(signal_x)s
+    %(signal_fs)s
     channel : str or int, optional
         The channel of a multi-channel Signal (default the first).
-    window : str, optional
-        Segment window (default Hann).
+    %(signal_window)s
     n_per_segment : int, optional
         Segment length (default: about 1/64 of the record, >= 64 samples).
     overlap : float, optional

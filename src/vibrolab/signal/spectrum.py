@@ -33,6 +33,7 @@ import numpy as np
 from ..exceptions import SignalError
 from ._input import as_channels
 from .windows import get_window, parse_window
+from .._docs import fill_doc
 
 __all__ = ["Spectrum", "SpectralPeak", "amplitude_spectrum", "hann_spectrum_from_rfft", "find_peaks", "largest_peaks"]
 
@@ -138,16 +139,15 @@ class Spectrum:
 #: fuzz campaign found a 5.8 M-point FFT of prime-rich length taking 20 s and GiBs).
 MAX_FFT = 2**21
 
+@fill_doc
 def amplitude_spectrum(x, fs=None, *, window="hann", scaling="peak", n_per_segment=None, overlap=0.5,
                        n_fft=None, detrend=True, channels=None, units=None) -> Spectrum:
     """Amplitude spectrum of a record (one-sided, in the unit of the signal).
 
     Parameters
     ----------
-    x : Signal or array_like
-        A :class:`Signal`, or samples (n,) or (n_channels, n) with ``fs``.
-    fs : float, optional
-        Sampling rate, Hz (needed for an array).
+    %(signal_x)s
+    %(signal_fs)s
     window : str, optional
         ``"hann"`` (default), ``"flattop"`` (amplitude accuracy), ``"rectangular"``, ...
     scaling : str, optional
