@@ -21,14 +21,25 @@ FRAGMENTS: dict[str, str] = {
     Names and units for an array.""",
     "signal_window": """window : str, optional
     Segment window (default Hann).""",
-    "frf_input": """frf : FRFEstimate or array_like
+    "frf_parameters": """Parameters
+----------
+frf : FRFEstimate or array_like
     An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
     (n_outputs, n_f) with ``frequency_hz``.
 frequency_hz : (n_f,) array_like, optional
     Hz, for an array ``frf``.""",
     "frf_near_hz": """near_hz : float, optional
     Approximate resonance, Hz (default: the largest peak in the band).""",
-    "modal_fit_returns": """ModalFit
+    "modal_receptance_example": """>>> import numpy as np
+>>> import vibrolab as vl
+>>> f = np.linspace(1.0, 20.0, 2000)
+>>> w = 2 * np.pi * f
+>>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
+...     wn = 2 * np.pi * fn
+...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)""",
+    "modal_fit_returns": """Returns
+-------
+ModalFit
     ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
     (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.""",
 }

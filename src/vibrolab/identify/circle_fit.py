@@ -27,6 +27,7 @@ import numpy as np
 
 from ..exceptions import SignalError
 from .modal_fit import FRF_POWER, ModalFit, SinglePeakFitter, frf_input, modal_from_poles, poles_from
+from .._docs import fill_doc
 
 __all__ = ["CircleFit", "circle_fit"]
 
@@ -148,26 +149,16 @@ class CircleFit(SinglePeakFitter):
         return self
 
 
+@fill_doc
 def circle_fit(frf, frequency_hz=None, *, near_hz=None, **options) -> ModalFit:
     """Identify one mode by the circle fit of the Nyquist plot near ``near_hz``.
 
-    Parameters
-    ----------
-    frf : FRFEstimate or array_like
-        An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
-        (n_outputs, n_f) with ``frequency_hz``.
-    frequency_hz : (n_f,) array_like, optional
-        Hz, for an array ``frf``.
-    near_hz : float, optional
-        Approximate resonance, Hz (default: the largest peak in the band).
+    %(frf_parameters)s
+    %(frf_near_hz)s
     **options
         ``fmin``, ``fmax`` (band, Hz), ``n_bandwidths`` (default 2), ``frf_type``, ``output``.
 
-    Returns
-    -------
-    ModalFit
-        ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
-        (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.
+    %(modal_fit_returns)s
 
     Raises
     ------
@@ -182,13 +173,7 @@ def circle_fit(frf, frequency_hz=None, *, near_hz=None, **options) -> ModalFit:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import vibrolab as vl
-    >>> f = np.linspace(1.0, 20.0, 2000)
-    >>> w = 2 * np.pi * f
-    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
-    ...     wn = 2 * np.pi * fn
-    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    %(modal_receptance_example)s
     >>> fit = vl.circle_fit(receptance(5.0, 0.02), f, near_hz=5.0)
     >>> round(float(fit.natural_frequencies_hz[0]), 4), round(float(fit.damping_ratios[0]), 4)
     (5.0, 0.02)

@@ -28,6 +28,7 @@ import numpy as np
 from ..exceptions import SignalError, VibrolabWarning
 from ..signal._input import band_mask
 from ..signal.windows import exponential_decay_rate, get_window, parse_window
+from .._docs import fill_doc
 
 __all__ = ["FRFEstimate", "FRFEstimator", "estimate_frf", "FRF_TYPES"]
 
@@ -166,6 +167,23 @@ def _stack(records, what):
     return arr
 
 
+#: The method and the example records, one copy for :class:`FRFEstimator` and :func:`estimate_frf`.
+_FRF_NOTES = """\
+H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
+coherence γ² = abs(G_fx)²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
+Ewins, *Modal Testing*, 2nd ed., ch. 3)."""
+_FRF_EXAMPLE_RECORDS = """\
+>>> import numpy as np
+>>> import vibrolab as vl
+>>> wn = 2 * np.pi * 5.0                                  # 5 Hz, ζ = 0.02, m = 1 kg
+>>> s = vl.System.from_matrices(1.0, wn ** 2, damping=2 * 0.02 * wn, dofs=["x"])
+>>> fs = 200.0
+>>> force = np.random.default_rng(0).standard_normal(16384)
+>>> response = vl.simulate(s, np.arange(16384) / fs, forces={"x": force})["x"]"""
+_fill_frf = fill_doc(frf_notes=_FRF_NOTES, frf_example_records=_FRF_EXAMPLE_RECORDS)
+
+
+@_fill_frf
 class FRFEstimator:
     """Estimate an FRF from force and response records (options here, data in :meth:`fit`).
 
@@ -199,21 +217,13 @@ class FRFEstimator:
 
     Notes
     -----
-    H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = abs(G_fx)²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
-    Ewins, *Modal Testing*, 2nd ed., ch. 3).
+    %(frf_notes)s
 
     Examples
     --------
     Random force on m = 1 kg, fn = 5 Hz: the static receptance is 1/k = 1/(2π·5)² m/N.
 
-    >>> import numpy as np
-    >>> import vibrolab as vl
-    >>> wn = 2 * np.pi * 5.0                                  # 5 Hz, ζ = 0.02, m = 1 kg
-    >>> s = vl.System.from_matrices(1.0, wn ** 2, damping=2 * 0.02 * wn, dofs=["x"])
-    >>> fs = 200.0
-    >>> force = np.random.default_rng(0).standard_normal(16384)
-    >>> response = vl.simulate(s, np.arange(16384) / fs, forces={"x": force})["x"]
+    %(frf_example_records)s
     >>> est = vl.FRFEstimator(n_per_segment=2000).fit(force, response, fs).frf_
     >>> est.n_averages, f"{abs(est.frf[0, 0]):.4g}", f"{1 / wn ** 2:.4g}"
     (15, '0.001013', '0.001013')
@@ -351,6 +361,7 @@ class FRFEstimator:
                         source=", ".join(s.source for s in signals), **kw)
 
 
+@_fill_frf
 def estimate_frf(force, response, fs, *, estimator="H1", **options) -> FRFEstimate:
     """Estimate an FRF from force and response records in one call.
 
@@ -379,19 +390,11 @@ def estimate_frf(force, response, fs, *, estimator="H1", **options) -> FRFEstima
 
     Notes
     -----
-    H1 = G_fx/G_ff (noise on the response) and H2 = G_xx/G_xf (noise on the force), with the
-    coherence γ² = abs(G_fx)²/(G_ff G_xx) (Bendat & Piersol, *Random Data*, 4th ed., ch. 6;
-    Ewins, *Modal Testing*, 2nd ed., ch. 3).
+    %(frf_notes)s
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import vibrolab as vl
-    >>> wn = 2 * np.pi * 5.0                                  # 5 Hz, ζ = 0.02, m = 1 kg
-    >>> s = vl.System.from_matrices(1.0, wn ** 2, damping=2 * 0.02 * wn, dofs=["x"])
-    >>> fs = 200.0
-    >>> force = np.random.default_rng(0).standard_normal(16384)
-    >>> response = vl.simulate(s, np.arange(16384) / fs, forces={"x": force})["x"]
+    %(frf_example_records)s
     >>> est = vl.estimate_frf(force, response, fs, n_per_segment=2000)
     >>> est.estimator, f"{abs(est.frf[0, 0]):.4g}", f"{1 / wn ** 2:.4g}"     # 1/k at 0 Hz
     ('H1', '0.001013', '0.001013')

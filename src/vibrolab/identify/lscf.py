@@ -35,6 +35,7 @@ import numpy as np
 from ..exceptions import SignalError, VibrolabWarning
 from ..validation import require_int
 from .modal_fit import ModalFit, frf_input, lsfd, modal_from_poles
+from .._docs import fill_doc
 
 __all__ = ["LSCF", "lscf", "StabilisationDiagram"]
 
@@ -94,6 +95,18 @@ class StabilisationDiagram:
                              "stable": cat(self.stable, bool)})
 
 
+#: The method, cited once for :class:`LSCF` and :func:`lscf`.
+_LSCF_NOTES = """\
+Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
+implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
+Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
+stabilisation diagram over orders, then least-squares frequency-domain residues of the
+pole–residue model (Ewins, *Modal Testing*, 2nd ed., ch. 2).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
+λ = −ζωn + iωd and the residue −i/(2 m ωd)."""
+_fill_lscf = fill_doc(lscf_notes=_LSCF_NOTES)
+
+
+@_fill_lscf
 class LSCF:
     """LSCF (PolyMAX-type) modal identification of FRFs (options here; data in :meth:`fit`).
 
@@ -125,24 +138,13 @@ class LSCF:
 
     Notes
     -----
-    Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
-    implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
-    Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
-    stabilisation diagram over orders, then least-squares frequency-domain residues of the
-    pole–residue model (Ewins, *Modal Testing*, 2nd ed., ch. 2).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
-    λ = −ζωn + iωd and the residue −i/(2 m ωd).
+    %(lscf_notes)s
 
     Examples
     --------
     Two modes (5 Hz, ζ = 0.02 and 12 Hz, ζ = 0.03) of a closed-form receptance:
 
-    >>> import numpy as np
-    >>> import vibrolab as vl
-    >>> f = np.linspace(1.0, 20.0, 2000)
-    >>> w = 2 * np.pi * f
-    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
-    ...     wn = 2 * np.pi * fn
-    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    %(modal_receptance_example)s
     >>> H = receptance(5.0, 0.02) + receptance(12.0, 0.03)
     >>> fit = vl.LSCF(n_modes=2).fit(H, f).result_
     >>> fit.natural_frequencies_hz.round(4).tolist(), fit.damping_ratios.round(4).tolist()
@@ -288,26 +290,17 @@ class LSCF:
         return reps
 
 
+@_fill_lscf
 def lscf(frf, frequency_hz=None, *, n_modes=None, **options) -> ModalFit:
     """Identify modes from FRFs by LSCF in one call.
 
-    Parameters
-    ----------
-    frf : FRFEstimate or array_like
-        An FRF estimate (:func:`estimate_frf`), or complex FRF values (n_f,) or
-        (n_outputs, n_f) with ``frequency_hz``.
-    frequency_hz : (n_f,) array_like, optional
-        Hz, for an array ``frf``.
+    %(frf_parameters)s
     n_modes : int, optional
         Number of modes (default: every stable cluster).
     **options
         As :class:`LSCF`.
 
-    Returns
-    -------
-    ModalFit
-        ``natural_frequencies_hz``, ``damping_ratios``, ``poles`` (1/s), ``residues``
-        (n_outputs, n_modes), ``synthesize(f)``, ``plot()``.
+    %(modal_fit_returns)s
 
     Raises
     ------
@@ -316,22 +309,11 @@ def lscf(frf, frequency_hz=None, *, n_modes=None, **options) -> ModalFit:
 
     Notes
     -----
-    Least-squares complex-frequency-domain estimator (Guillaume et al., "A poly-reference
-    implementation of the least-squares complex frequency-domain estimator", IMAC XXI, 2003;
-    Peeters et al., "The PolyMAX frequency-domain method", *Shock Vib.* 11, 2004), a
-    stabilisation diagram over orders, then least-squares frequency-domain residues of the
-    pole–residue model (Ewins, *Modal Testing*, 2nd ed., ch. 2).  A mode m(ωn² − ω² + 2iζωnω)⁻¹ has the pole
-    λ = −ζωn + iωd and the residue −i/(2 m ωd).
+    %(lscf_notes)s
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import vibrolab as vl
-    >>> f = np.linspace(1.0, 20.0, 2000)
-    >>> w = 2 * np.pi * f
-    >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
-    ...     wn = 2 * np.pi * fn
-    ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)
+    %(modal_receptance_example)s
     >>> H = receptance(5.0, 0.02) + receptance(12.0, 0.03)
     >>> fit = vl.lscf(H, f, n_modes=2)
     >>> fit.natural_frequencies_hz.round(4).tolist(), fit.damping_ratios.round(4).tolist()
