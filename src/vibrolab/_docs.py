@@ -37,6 +37,13 @@ frequency_hz : (n_f,) array_like, optional
 >>> def receptance(fn, zeta):      # 1/(k − mω² + icω) of a unit-mass mode
 ...     wn = 2 * np.pi * fn
 ...     return 1 / (wn ** 2 - w ** 2 + 2j * zeta * wn * w)""",
+    "rotor_pinned_shaft_example": """>>> import math
+>>> import vibrolab as vl
+>>> from vibrolab.rotor.model import Bearing, ShaftElement
+>>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
+>>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
+>>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
+>>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4""",
     "modal_fit_returns": """Returns
 -------
 ModalFit

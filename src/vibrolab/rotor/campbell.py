@@ -20,6 +20,7 @@ import scipy.linalg
 from ..exceptions import ModelError
 from .model import Bearing, Rotor, check_speed_range
 from .modes import BASIS_PER_MODE, MIN_BASIS, ReducedBasis, rotor_modes
+from .._docs import fill_doc
 
 TWO_PI = 2 * math.pi
 #: modes damped more than this are not followed for critical speeds: a nearly overdamped seal
@@ -99,6 +100,7 @@ class CampbellDiagram:
         return plot_campbell(self, ax=ax, **style)
 
 
+@fill_doc
 def campbell(rotor: Rotor, speeds, *, n_modes: int = 6, orders=(1,), method: str = "reduced") -> CampbellDiagram:
     """Campbell diagram: whirl frequencies over a speed range, and the critical speeds.
 
@@ -139,13 +141,7 @@ def campbell(rotor: Rotor, speeds, *, n_modes: int = 6, orders=(1,), method: str
     At rest both whirl branches of a pinned-pinned shaft start at (π/L)² √(EI/ρA); the 1×
     line crosses them there too (a slender shaft has little gyroscopic splitting):
 
-    >>> import math
-    >>> import vibrolab as vl
-    >>> from vibrolab.rotor.model import Bearing, ShaftElement
-    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
-    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
-    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
-    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    %(rotor_pinned_shaft_example)s
     >>> cd = vl.campbell(rotor, [0.0, 400.0], n_modes=2)
     >>> cd.damped_natural_frequencies[0].round(2).tolist()
     [256.5, 256.5]

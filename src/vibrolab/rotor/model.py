@@ -23,6 +23,7 @@ import numpy as np
 from ..exceptions import ModelError, VibrolabWarning
 from ..validation import require_number, require_positive
 from .elements import NODE_DOFS, disk_matrices, rotating_damping_matrices, shaft_element_matrices
+from .._docs import fill_doc
 
 _COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
 
@@ -155,6 +156,7 @@ class Bearing:
         return any(self._table[c].size > 1 for c in _COEFFS)
 
 
+@fill_doc
 @dataclass(frozen=True)
 class Rotor:
     """A finite-element rotor: shaft elements end to end, disks and bearings at nodes.
@@ -190,13 +192,7 @@ class Rotor:
     A pinned-pinned uniform shaft: its first bending frequency is (π/L)² √(EI/ρA)
     (Rao, *Mechanical Vibrations*, 6th ed., §8.5; REFERENCE §11).
 
-    >>> import math
-    >>> import vibrolab as vl
-    >>> from vibrolab.rotor.model import Bearing, ShaftElement
-    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
-    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
-    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
-    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    %(rotor_pinned_shaft_example)s
     >>> cd = vl.campbell(rotor, [0.0, 200.0], n_modes=2)
     >>> round(float(cd.damped_natural_frequencies[0, 0]), 2), round((math.pi / L) ** 2 * math.sqrt(EI / rhoA), 2)
     (256.5, 256.5)

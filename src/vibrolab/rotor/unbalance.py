@@ -25,6 +25,7 @@ from ..exceptions import ModelError
 from ..identify.amplification import amplification_factor, half_power_band
 from ..validation import require_number
 from .model import Rotor, check_speed_range
+from .._docs import fill_doc
 
 TWO_PI = 2 * math.pi
 HALF_BANDWIDTH = 7
@@ -141,6 +142,7 @@ def find_peaks(speeds, amplitude) -> tuple:
     return tuple(out)
 
 
+@fill_doc
 def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceResponse:
     """Steady unbalance response of a rotor at a probe node over a range of speeds.
 
@@ -177,13 +179,7 @@ def unbalance_response(rotor: Rotor, unbalance, speeds, *, probe) -> UnbalanceRe
     Far below the critical speed the mid-span deflection is static: F L³/(48 EI) with
     F = U Ω² (a simply supported beam, centre load).
 
-    >>> import math
-    >>> import vibrolab as vl
-    >>> from vibrolab.rotor.model import Bearing, ShaftElement
-    >>> L, d, n = 1.0, 0.02, 20                       # a 1 m, 20 mm steel shaft in 20 elements
-    >>> shaft = [ShaftElement(L / n, d, shear=False, rotary_inertia=False) for _ in range(n)]
-    >>> rotor = vl.Rotor(shaft, bearings=(Bearing(0, kxx=1e12), Bearing(n, kxx=1e12)))   # pinned ends
-    >>> EI, rhoA = 211e9 * math.pi * d ** 4 / 64, 7810.0 * math.pi * d ** 2 / 4
+    %(rotor_pinned_shaft_example)s
     >>> r = vl.unbalance_response(rotor, [(10, 1e-3, 0.0)], [5.0], probe=10)
     >>> F = 1e-3 * 5.0 ** 2
     >>> round(float(r.major_axis[0] / (F * L ** 3 / (48 * EI))), 3)
