@@ -50,3 +50,17 @@ def model(name: str, summary: str, *, params: dict[str, Param], source: str, cat
         return factory
 
     return deco
+
+
+def model_spec(title: str, description: str, *, metadata=None, **sections) -> dict:
+    """The dict of a model file (``schema_version = 1``, ``docs/model_files.md``) for a factory.
+
+    ``sections`` (``dofs``, ``bodies``, ``frame``, ``nodes``, ``beams``, ``springs``,
+    ``dampers``, ``bases``, ``damping``, ...) are written in the order given, an empty or None one
+    left out; ``metadata`` (a dict, copied) always comes last.
+    """
+    spec = {"schema_version": 1, "name": title, "description": description}
+    spec.update((key, value) for key, value in sections.items() if value is not None and len(value))
+    spec["metadata"] = dict(metadata or {})
+    return spec
+

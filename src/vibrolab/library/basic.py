@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-from ._entries import Param, model
+from ._entries import Param, model, model_spec
 
 
 def _spec(title, description, *, dofs, springs=(), dampers=(), bases=(), metadata=None, damping=None):
-    spec = {"schema_version": 1, "name": title, "description": description, "dofs": dofs}
-    if springs:
-        spec["springs"] = list(springs)
-    if dampers:
-        spec["dampers"] = list(dampers)
-    if bases:
-        spec["bases"] = {b: {} for b in bases}
-    if damping:
-        spec["damping"] = damping
-    spec["metadata"] = dict(metadata or {})
-    return spec
+    return model_spec(title, description, dofs=dofs, springs=list(springs), dampers=list(dampers),
+                      bases={b: {} for b in bases}, damping=damping, metadata=metadata)
 
 
 @model("sdof", "Single mass-spring-damper on the ground (force on the mass)",

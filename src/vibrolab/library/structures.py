@@ -4,22 +4,14 @@ see ``model/frame_spec.py``)."""
 
 from __future__ import annotations
 
-from ._entries import Param, model
+from ._entries import Param, model, model_spec
 
 STEEL = {"youngs_modulus": 210e9, "density": 7850.0, "poisson_ratio": 0.3}
 
 
 def _frame(title, description, nodes, beams, *, springs=(), dampers=(), metadata=None, damping=None):
-    spec = {"schema_version": 1, "name": title, "description": description, "frame": {"dimension": 2},
-            "nodes": nodes, "beams": list(beams)}
-    if springs:
-        spec["springs"] = list(springs)
-    if dampers:
-        spec["dampers"] = list(dampers)
-    if damping:
-        spec["damping"] = damping
-    spec["metadata"] = dict(metadata or {})
-    return spec
+    return model_spec(title, description, frame={"dimension": 2}, nodes=nodes, beams=list(beams),
+                      springs=list(springs), dampers=list(dampers), damping=damping, metadata=metadata)
 
 
 @model("cantilever-tip-mass", "Steel cantilever strip with a tip mass, meshed in beam elements",

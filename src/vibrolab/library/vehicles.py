@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 
-from ._entries import Param, model
+from ._entries import Param, model, model_spec
 
 # --- Jazar full-car set (REFERENCE.md §6.4, [S21] ⚑) ---------------------------------------
 JAZAR = dict(
@@ -62,23 +62,10 @@ def strut(name: str, a: str, b: str, stiffness: float, damping: float | None):
 
 
 def _vehicle_spec(title, description, bodies=None, dofs=None, parts=(), bases=(), metadata=None):
-    spec = {"schema_version": 1, "name": title, "description": description}
-    if bodies:
-        spec["bodies"] = bodies
-    if dofs:
-        spec["dofs"] = dofs
-    springs, dampers = [], []
-    for s, d in parts:
-        springs += s
-        dampers += d
-    spec["springs"] = springs
-    if dampers:
-        spec["dampers"] = dampers
-    spec["bases"] = {b: {} for b in bases}
-    md = {"kind": "vehicle"}
-    md.update(metadata or {})
-    spec["metadata"] = md
-    return spec
+    springs = [spring for s, _ in parts for spring in s]
+    dampers = [damper for _, d in parts for damper in d]
+    return model_spec(title, description, bodies=bodies, dofs=dofs, springs=springs, dampers=dampers,
+                      bases={b: {} for b in bases}, metadata={"kind": "vehicle", **(metadata or {})})
 
 
 # ------------------------------------------------------------------------------ quarter cars

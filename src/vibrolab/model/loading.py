@@ -78,6 +78,8 @@ def load_model(path_or_library_name, **overrides):
     Returns
     -------
     System
+        The model, with the overrides applied; ``System.parameters`` names what may be
+        overridden next time.
 
     Raises
     ------

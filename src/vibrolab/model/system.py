@@ -235,6 +235,8 @@ class System:
         Returns
         -------
         System
+            M q'' + C q' + K q = F(t) + K_b u(t) + C_b u'(t) with those matrices (no elements,
+            so no element forces).
 
         Raises
         ------
