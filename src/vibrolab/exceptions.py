@@ -5,6 +5,32 @@ line and exits with status 2.  The concrete classes also subclass the matching b
 that ``except ValueError`` keeps working for library users.
 """
 
+from ._docs import fill_doc
+
+#: The shared shape of a concrete error's docstring: which built-in it also is, and one call
+#: that raises it with the message it prints.
+_RAISED_BY = """Also a :class:`{builtin}`.
+
+Examples
+--------
+>>> import vibrolab as vl
+>>> try:
+...     {call}
+... except vl.{name} as err:
+...     print(err)
+{message}"""
+
+
+def _raised_by(call: str, message: str):
+    """Class decorator: fill the ``%(raised_by)s`` line of the docstring from :data:`_RAISED_BY`."""
+
+    def deco(cls):
+        builtin = next(b for b in cls.__mro__ if b.__module__ == "builtins" and b is not Exception)
+        return fill_doc(cls, raised_by=_RAISED_BY.format(builtin=builtin.__name__, call=call, name=cls.__name__,
+                                                         message=message))
+
+    return deco
+
 
 class VibrolabError(Exception):
     """Base class of every error vibrolab raises on bad input.
@@ -23,69 +49,41 @@ class VibrolabError(Exception):
     """
 
 
+@_raised_by('vl.parse_quantity("4 kg", "stiffness", name="stiffness")',
+            "stiffness: '4 kg' is not a stiffness (expected units like N/m)")
 class UnitError(VibrolabError, ValueError):
     """A quantity with a wrong, missing or unknown unit.
 
-    Also a :class:`ValueError`.
-
-    Examples
-    --------
-    >>> import vibrolab as vl
-    >>> try:
-    ...     vl.parse_quantity("4 kg", "stiffness", name="stiffness")
-    ... except vl.UnitError as err:
-    ...     print(err)
-    stiffness: '4 kg' is not a stiffness (expected units like N/m)
+    %(raised_by)s
     >>> issubclass(vl.UnitError, ValueError)
     True
     """
 
 
+@_raised_by('vl.SDOF(mass=-1.0, stiffness=1e3)',
+            'SDOF: mass must be positive, got -1 kg')
 class ParameterError(VibrolabError, ValueError):
     """A parameter value that is out of its physical range (negative mass, NaN, ...).
 
-    Also a :class:`ValueError`.
-
-    Examples
-    --------
-    >>> import vibrolab as vl
-    >>> try:
-    ...     vl.SDOF(mass=-1.0, stiffness=1e3)
-    ... except vl.ParameterError as err:
-    ...     print(err)
-    SDOF: mass must be positive, got -1 kg
+    %(raised_by)s
     """
 
 
+@_raised_by('vl.load_model("no-such-model")',
+            "'no-such-model' is neither a model file nor a library model (see `vibrolab models list`)")
 class ModelError(VibrolabError, ValueError):
     """A model (file, matrices or builder calls) that is inconsistent or unusable.
 
-    Also a :class:`ValueError`.
-
-    Examples
-    --------
-    >>> import vibrolab as vl
-    >>> try:
-    ...     vl.load_model("no-such-model")
-    ... except vl.ModelError as err:
-    ...     print(err)
-    'no-such-model' is neither a model file nor a library model (see `vibrolab models list`)
+    %(raised_by)s
     """
 
 
+@_raised_by('vl.psd([1.0, 2.0, 3.0], fs=0.0)',
+            'psd: sampling rate fs must be positive and finite, got 0 Hz')
 class SignalError(VibrolabError, ValueError):
     """A recording or signal that cannot be analysed as asked.
 
-    Also a :class:`ValueError`.
-
-    Examples
-    --------
-    >>> import vibrolab as vl
-    >>> try:
-    ...     vl.psd([1.0, 2.0, 3.0], fs=0.0)
-    ... except vl.SignalError as err:
-    ...     print(err)
-    psd: sampling rate fs must be positive and finite, got 0 Hz
+    %(raised_by)s
     """
 
 
