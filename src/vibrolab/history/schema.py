@@ -28,6 +28,16 @@ from sqlalchemy import (
 
 metadata = MetaData()
 
+
+def _id() -> Column:
+    """The surrogate key of a table: ``id``, an integer the database counts up."""
+    return Column("id", Integer, primary_key=True, autoincrement=True)
+
+
+def _owner(name: str, table: str, **options) -> Column:
+    """A reference to ``table.id`` whose row is deleted with the row it names (ON DELETE CASCADE)."""
+    return Column(name, Integer, ForeignKey(f"{table}.id", ondelete="CASCADE"), **options)
+
 schema_version = Table(
     "schema_version", metadata,
     Column("version", Integer, primary_key=True),
@@ -36,7 +46,7 @@ schema_version = Table(
 
 machines = Table(
     "machines", metadata,
-    Column("id", Integer, primary_key=True, autoincrement=True),
+    _id(),
     Column("name", String(200), nullable=False, unique=True),
     Column("description", Text, nullable=False),  # the machine TOML
     Column("source_path", Text),
@@ -47,8 +57,8 @@ machines = Table(
 
 points = Table(
     "points", metadata,
-    Column("id", Integer, primary_key=True, autoincrement=True),
-    Column("machine_id", Integer, ForeignKey("machines.id", ondelete="CASCADE"), nullable=False),
+    _id(),
+    _owner("machine_id", "machines", nullable=False),
     Column("name", String(200), nullable=False),
     Column("location", String(200)),
     Column("direction", String(40)),
@@ -61,8 +71,8 @@ points = Table(
 
 measurements = Table(
     "measurements", metadata,
-    Column("id", Integer, primary_key=True, autoincrement=True),
-    Column("point_id", Integer, ForeignKey("points.id", ondelete="CASCADE"), nullable=False),
+    _id(),
+    _owner("point_id", "points", nullable=False),
     Column("timestamp", DateTime, nullable=False),
     Column("timestamp_source", String(80)),
     Column("source_path", Text),
@@ -85,14 +95,14 @@ measurements = Table(
 
 features = Table(
     "features", metadata,
-    Column("measurement_id", Integer, ForeignKey("measurements.id", ondelete="CASCADE"), primary_key=True),
+    _owner("measurement_id", "measurements", primary_key=True),
     Column("name", String(80), primary_key=True),
     Column("value", Float),
 )
 
 point_state = Table(
     "point_state", metadata,
-    Column("point_id", Integer, ForeignKey("points.id", ondelete="CASCADE"), primary_key=True),
+    _owner("point_id", "points", primary_key=True),
     Column("analysed_at", DateTime, nullable=False),
     Column("n_measurements", Integer),
     Column("active_alerts", Integer),
@@ -103,12 +113,12 @@ point_state = Table(
 
 alarms = Table(
     "alarms", metadata,
-    Column("id", Integer, primary_key=True, autoincrement=True),
-    Column("point_id", Integer, ForeignKey("points.id", ondelete="CASCADE"), nullable=False),
+    _id(),
+    _owner("point_id", "points", nullable=False),
     Column("feature", String(80), nullable=False),
     Column("level", String(10), nullable=False),
     Column("condition", String(80)),
-    Column("start_measurement_id", Integer, ForeignKey("measurements.id", ondelete="CASCADE"), nullable=False),
+    _owner("start_measurement_id", "measurements", nullable=False),
     Column("start_time", DateTime, nullable=False),
     Column("end_measurement_id", Integer),
     Column("end_time", DateTime),
