@@ -36,3 +36,39 @@ def test_extra_fragments_and_unknown_names():
             """
             %(no_such_fragment)s
             """
+
+
+def test_fragments_nest_and_a_loop_is_refused():
+    @fill_doc(outer="Parameters\n----------\n%(signal_fs)s")
+    def f():
+        """Summary.
+
+            %(outer)s
+        """
+
+    lines = f.__doc__.splitlines()
+    pad = " " * 12  # the placeholder's own indentation, kept by every line of both fragments
+    name_line, text_line = FRAGMENTS["signal_fs"].splitlines()
+    assert lines[2:6] == [pad + "Parameters", pad + "----------", pad + name_line, pad + text_line]
+    with pytest.raises(RecursionError):
+        @fill_doc(loop="%(loop)s")
+        def g():
+            """%(loop)s"""
+
+
+def test_no_public_docstring_keeps_a_placeholder():
+    """A ``%(name)s`` line left in a runtime docstring means a missing ``@fill_doc``."""
+    import inspect
+    import re
+
+    import vibrolab
+
+    left = []
+    for name in sorted(vibrolab._PUBLIC):
+        obj = getattr(vibrolab, name)
+        members = [obj] + [m for _, m in inspect.getmembers(obj) if inspect.isfunction(m) or inspect.isclass(m)
+                           ] if inspect.isclass(obj) else [obj]
+        for member in members:
+            if re.search(r"^\s*%\(\w+\)s\s*$", getattr(member, "__doc__", None) or "", re.M):
+                left.append(f"{name}.{getattr(member, '__name__', '?')}")
+    assert not left, left
