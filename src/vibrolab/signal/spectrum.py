@@ -198,7 +198,24 @@ def amplitude_spectrum(x, fs=None, *, window="hann", scaling="peak", n_per_segme
     data, fs, chans, un = as_channels(x, fs, what="spectrum", channels=channels, units=units)
     if scaling not in ("peak", "rms"):
         raise SignalError(f"spectrum: scaling must be 'peak' or 'rms', got {scaling!r}")
-    n = data.shape[1]
+    nseg, nfft = _segment_sizes(data.shape[1], n_per_segment, overlap, n_fft)
+    w = get_window(window, nseg)
+    if float(np.sum(w)) <= 0:
+        raise SignalError(f"spectrum: window {window!r} sums to zero")
+    amp, n_averages, windowed_first = _averaged_amplitude(data, w, nfft, overlap, detrend)
+    if scaling == "rms":
+        amp /= math.sqrt(2.0)
+    freq = np.fft.rfftfreq(nfft, 1.0 / fs)
+    name, param = parse_window(window)
+    label = name if param is None else f"{name}:{param:g}"
+    return Spectrum(freq, amp, tuple(chans), tuple(un), scaling, label, fs, nfft, nseg, n_averages,
+                    windowed_first if n_averages == 1 else None)
+
+
+def _segment_sizes(n: int, n_per_segment, overlap, n_fft) -> tuple[int, int]:
+    """Checked (segment length, FFT length) of :func:`amplitude_spectrum` for a record of ``n``."""
+    from ..validation import require_size
+
     if n < 2:
         raise SignalError(f"spectrum: a record of {n} sample is too short (need at least 2)")
     nseg = n if n_per_segment is None else int(n_per_segment)
@@ -206,18 +223,22 @@ def amplitude_spectrum(x, fs=None, *, window="hann", scaling="peak", n_per_segme
         raise SignalError(f"spectrum: n_per_segment must be between 2 and the record length {n}, got {n_per_segment}")
     if not 0 <= overlap < 1:
         raise SignalError(f"spectrum: overlap must be in [0, 1), got {overlap}")
-    from ..validation import require_size
-
     nfft = nseg if n_fft is None else require_size(n_fft, "n_fft", MAX_FFT, what="FFT points", where="spectrum",
                                                    error=SignalError)
     if nfft < nseg:
         raise SignalError(f"spectrum: n_fft ({nfft}) must be at least the segment length ({nseg})")
-    w = get_window(window, nseg)
+    return nseg, nfft
+
+
+def _averaged_amplitude(data, w, nfft: int, overlap: float, detrend: bool):
+    """One-sided peak amplitude, r.m.s.-averaged over the segments: (amplitude, n_averages, first segment).
+
+    The first segment is kept unwindowed (for peak refinement of a single-segment spectrum).
+    """
+    n, nseg = data.shape[1], w.size
     sw = float(np.sum(w))
-    if sw <= 0:
-        raise SignalError(f"spectrum: window {window!r} sums to zero")
     step = max(1, int(round(nseg * (1 - overlap))))
-    starts = list(range(0, n - nseg + 1, step))
+    starts = range(0, n - nseg + 1, step)
     power = np.zeros((data.shape[0], nfft // 2 + 1))
     windowed_first = None
     for s in starts:
@@ -225,23 +246,15 @@ def amplitude_spectrum(x, fs=None, *, window="hann", scaling="peak", n_per_segme
         if detrend:
             seg = seg - seg.mean(axis=1, keepdims=True)
         if windowed_first is None:
-            windowed_first = seg  # kept (unwindowed) for peak refinement
-        seg = seg * w
-        X = np.fft.rfft(seg, n=nfft, axis=1)
-        power += np.abs(X) ** 2
+            windowed_first = seg
+        power += np.abs(np.fft.rfft(seg * w, n=nfft, axis=1)) ** 2
     amp = np.sqrt(power / len(starts)) / sw
     # One-sided: double every line except DC and (even n_fft) Nyquist — Heinzel et al. 2002 §9.
     if nfft % 2 == 0:
         amp[:, 1:-1] *= 2.0
     else:
         amp[:, 1:] *= 2.0
-    if scaling == "rms":
-        amp /= math.sqrt(2.0)
-    freq = np.fft.rfftfreq(nfft, 1.0 / fs)
-    name, param = parse_window(window)
-    label = name if param is None else f"{name}:{param:g}"
-    return Spectrum(freq, amp, tuple(chans), tuple(un), scaling, label, fs, nfft, nseg, len(starts),
-                    windowed_first if len(starts) == 1 else None)
+    return amp, len(starts), windowed_first
 
 
 def hann_spectrum_from_rfft(X: np.ndarray, n: int, fs: float) -> tuple[np.ndarray, np.ndarray]:
