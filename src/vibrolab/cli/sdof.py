@@ -33,18 +33,6 @@ class _Quantity(Quantity):
 def quantity_option(*decls, dimension: str, require_unit: bool = False, **kwargs):
     return click.option(*decls, type=_Quantity(dimension, require_unit), **kwargs)
 
-
-def quantity_options(rows):
-    """Stack one :func:`quantity_option` per (flag, parameter, dimension, help) row, first row on top."""
-
-    def deco(command):
-        for flag, name, dimension, help_text in reversed(rows):
-            command = quantity_option(flag, name, dimension=dimension, help=help_text)(command)
-        return command
-
-    return deco
-
-
 #: every key of the ``vibrolab sdof --json`` contract (null where it does not apply)
 SDOF_JSON_KEYS = (
     "natural_frequency_rad_s",
@@ -310,23 +298,6 @@ FORMULAS = {
 }
 
 
-#: The quantities ``vibrolab stiffness`` reads: flag, parameter, dimension, help (in the help's order).
-STIFFNESS_INPUTS = (
-    ("--E", "E", "pressure", "Young's modulus, e.g. '210 GPa'."),
-    ("--A", "A", "area", "Cross-section area (rod), e.g. '1 cm^2'."),
-    ("--I", "I", "second_moment_of_area", "Second moment of area (beams), e.g. '8.3e-9 m^4'."),
-    ("--L", "L", "length", "Length, e.g. '1.2 m'."),
-    ("--G", "G", "pressure", "Shear modulus (shaft, coil), e.g. '80 GPa'."),
-    ("--J", "J", "second_moment_of_area", "Polar moment of area (shaft); or give --d [--d-inner]."),
-    ("--d", "d", "length", "Diameter: round section (rod/beam/shaft) or coil wire."),
-    ("--d-inner", "d_inner", "length", "Inner diameter of a hollow round section."),
-    ("--D", "D", "length", "Mean coil diameter (coil)."),
-    ("--n", "n", "dimensionless", "Number of active turns (coil)."),
-    ("--b", "b", "length", "Rectangular beam width (with --h, instead of --I)."),
-    ("--h", "h", "length", "Rectangular beam height in the bending direction."),
-)
-
-
 def _need(kind, **values):
     missing = [f"--{name.replace('_', '-')}" for name, v in values.items() if v is None]
     if missing:
@@ -335,7 +306,18 @@ def _need(kind, **values):
 
 @click.command("stiffness")
 @click.argument("kind", type=click.Choice(KINDS))
-@quantity_options(STIFFNESS_INPUTS)
+@quantity_option("--E", "E", dimension="pressure", help="Young's modulus, e.g. '210 GPa'.")
+@quantity_option("--A", "A", dimension="area", help="Cross-section area (rod), e.g. '1 cm^2'.")
+@quantity_option("--I", "I", dimension="second_moment_of_area", help="Second moment of area (beams), e.g. '8.3e-9 m^4'.")
+@quantity_option("--L", "L", dimension="length", help="Length, e.g. '1.2 m'.")
+@quantity_option("--G", "G", dimension="pressure", help="Shear modulus (shaft, coil), e.g. '80 GPa'.")
+@quantity_option("--J", "J", dimension="second_moment_of_area", help="Polar moment of area (shaft); or give --d [--d-inner].")
+@quantity_option("--d", "d", dimension="length", help="Diameter: round section (rod/beam/shaft) or coil wire.")
+@quantity_option("--d-inner", "d_inner", dimension="length", help="Inner diameter of a hollow round section.")
+@quantity_option("--D", "D", dimension="length", help="Mean coil diameter (coil).")
+@quantity_option("--n", "n", dimension="dimensionless", help="Number of active turns (coil).")
+@quantity_option("--b", "b", dimension="length", help="Rectangular beam width (with --h, instead of --I).")
+@quantity_option("--h", "h", dimension="length", help="Rectangular beam height in the bending direction.")
 @quantity_option("--k", "k", dimension="stiffness", multiple=True, help="A spring stiffness (series/parallel; repeat).")
 @json_option("Print one JSON object (SI units).")
 def stiffness(kind, E, A, I, L, G, J, d, d_inner, D, n, b, h, k, as_json):  # noqa: E741 - textbook symbols
