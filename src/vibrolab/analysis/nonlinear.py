@@ -372,3 +372,7 @@ def _derived_outputs(system, els, outputs, t, Q, V, Acc, U, W):
         units[r.name] = r.unit
     return derived, units
 
+
+#: ``analysis.time.simulate`` reaches this solver through the elements it is given, so that
+#: module never imports this one (this one builds on it).
+NonlinearElement.solver = staticmethod(simulate_nonlinear)

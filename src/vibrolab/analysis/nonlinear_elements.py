@@ -93,13 +93,9 @@ class NonlinearElement:
 
     kind = -1
 
-    @staticmethod
-    def solver(*args, **kwargs):
-        """:func:`simulate_nonlinear` (imported when called: ``analysis.time`` calls it for
-        ``simulate(nonlinear_elements=...)`` without importing this package's integrator)."""
-        from .nonlinear import simulate_nonlinear
-
-        return simulate_nonlinear(*args, **kwargs)
+    #: the solver ``analysis.time.simulate`` hands these elements to; set by
+    #: :mod:`vibrolab.analysis.nonlinear` (which imports this module) to its ``simulate_nonlinear``
+    solver = None
 
     def parameters(self) -> np.ndarray:  # pragma: no cover - overridden
         raise NotImplementedError
