@@ -4,12 +4,15 @@ carries the frequency-domain values beside a time-domain run on an ISO 8608 road
 from __future__ import annotations
 
 from .._deprecation import renamed_arguments
+from .._docs import fill_doc
 from ..exceptions import ParameterError
 from .layout import iso8608_random_profile_for
 from .ride import RideMetrics, _speed, ride
+from .ride_metrics import RIDE_DOCS
 from .road import Road
 
 
+@fill_doc(**RIDE_DOCS)
 @renamed_arguments(speed="speed_m_s")
 def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", duration: float | None = None,
                     fs: float = 1000.0) -> RideMetrics:
@@ -17,12 +20,10 @@ def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", dur
 
     Parameters
     ----------
-    system : System
-        A vehicle model.
+    %(ride_system)s
     road : Road
         A road, e.g. from :func:`road_for_vehicle`.
-    speed_m_s : float
-        v, m/s (> 0).
+    %(ride_speed)s
     method : str, optional
         ``"time"`` simulates the profile, ``"frequency"`` takes the random response to the
         road's PSD (ISO 8608 roads only), ``"auto"`` (default) simulates and, for an ISO 8608
@@ -32,9 +33,7 @@ def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", dur
     fs : float, optional
         Simulation rate, Hz.
 
-    Returns
-    -------
-    RideMetrics
+    %(ride_returns)s
 
     Raises
     ------
@@ -69,6 +68,7 @@ def ride_assessment(system, road, speed_m_s: float, *, method: str = "auto", dur
     return dataclasses.replace(result, frequency_domain=freq)
 
 
+@fill_doc(**RIDE_DOCS)
 @renamed_arguments(speed="speed_m_s")
 def road_for_vehicle(spec, system, speed_m_s: float, *, duration: float | None = None, seed=None,
                      where: str = "road") -> Road:
@@ -83,8 +83,7 @@ def road_for_vehicle(spec, system, speed_m_s: float, *, duration: float | None =
         A road spec (see :func:`parse_road`); a Road is returned unchanged.
     system : System
         The vehicle model.
-    speed_m_s : float
-        v, m/s (> 0).
+    %(ride_speed)s
     duration : float, optional
         s (default 30 s for a random road).
     seed : int, optional

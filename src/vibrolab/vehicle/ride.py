@@ -30,235 +30,33 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field  # noqa: F401
 
 import numpy as np
 
 from .._deprecation import renamed_arguments
-from .._fields import constant, json_dict
-from ..validation import require_speed
-from ..exceptions import ModelError, ParameterError, VibrolabWarning
+from .._docs import fill_doc
+from .._fields import constant, json_dict  # noqa: F401
+from ..validation import require_speed  # noqa: F401
+from ..exceptions import ModelError, ParameterError, VibrolabWarning  # noqa: F401
 from .comfort import (apply_weighting, comfort_band, crest_factor, mtvv, vibration_dose_value,
-                      weighted_rms, weighting_magnitude)
+                      weighted_rms, weighting_magnitude)  # noqa: F401
 from .layout import WheelInput, body_rotations, comfort_dofs, iso8608_random_profile_for, wheel_inputs  # noqa: F401
-from .road import N_MAX, N_MIN, ProfileRoad, Road, SineRoad, iso8608_psd, track_coherence
-
-#: Standard gravity (m/s², CGPM 1901) for static loads.
-GRAVITY = 9.80665
-#: Run-up (s) simulated before t = 0 when the road does not start at zero height.
-LEAD_IN = 5.0
-
-
-# ---------------------------------------------------------------------- vehicle layout
-def _element_names(system):
-    names = []
-    for e in system.elements:
-        if e.name not in names:
-            names.append(e.name)
-    return names
-
-
-def suspension_elements(system) -> list[str]:
-    """Elements named ``suspension…`` (else every element not touching a base)."""
-    names = _element_names(system)
-    sus = [n for n in names if n.startswith("suspension")]
-    if sus:
-        return sus
-    return [n for n in names if not any(np.any(e.base_vector) for e in system.elements if e.name == n)]
-
-
-def contact_elements(system) -> list[str]:
-    """Elements touching a road input: the tyres (or the suspension of a 1-dof quarter car)."""
-    return [n for n in _element_names(system)
-            if any(e.base_vector.size and np.any(e.base_vector) for e in system.elements if e.name == n)]
-
-
-def static_forces(system, names, gravity: float = GRAVITY) -> dict[str, float]:
-    """Static tension (N) of each named element under gravity (−g on every translation dof,
-    all translations vertical as in the vehicle models; rotations carry no weight about their
-    centre of mass).  K q_s = −g·M·e, δ_s = g·q_s, F_s = k δ_s."""
-    M, K = system.dense("mass_matrix"), system.dense("stiffness_matrix")
-    e = np.array([1.0 if k == "translation" else 0.0 for k in system.dof_kinds])
-    try:
-        q = np.linalg.solve(K, -gravity * M @ e)
-    except np.linalg.LinAlgError:
-        raise ModelError(f"model {system.name!r}: stiffness matrix is singular; no static equilibrium for the tyre loads") from None
-    out = {}
-    for n in names:
-        k = sum(el.value for el in system.elements if el.name == n and el.kind == "spring")
-        g = next(el.dof_vector for el in system.elements if el.name == n)
-        out[n] = float(k * (g @ q))
-    return out
-
-
-@renamed_arguments(speed="speed_m_s")
-def road_base_inputs(road: Road, system, speed_m_s: float, time) -> dict[str, np.ndarray]:
-    """Base displacement of every road input: u_j(t) = h(v t + x_j, y_j)."""
-    v = _speed(speed_m_s)
-    t = np.asarray(time, dtype=float)
-    return {w.base: np.asarray(road.height(v * t + w.x, w.y), dtype=float) for w in wheel_inputs(system)}
-
-
-def _speed(speed) -> float:
-    return require_speed(speed, "speed", "m/s")
-
-
-# ---------------------------------------------------------------------- results
-#: Headline keys of the frequency-domain result shown beside a time-domain one.
-FREQUENCY_DOMAIN_KEYS = ("weighted_rms_acceleration_m_s2", "vdv_m_s1_75", "suspension_travel_rms_m",
-                         "suspension_travel_peak_m", "dynamic_tyre_load_ratio_rms", "lift_off_fraction",
-                         "comfort_band", "notes")
-
-
-@dataclass(frozen=True)
-class RideMetrics:
-    """Ride comfort, suspension travel and road holding of one vehicle/road/speed case.
-
-    Returned by :func:`ride`, :func:`ride_time_response`, :func:`ride_random` and
-    :func:`ride_assessment`.  Headline values are the first comfort dof, the largest travel
-    and the largest tyre-load ratio; per-channel detail is in ``comfort``, ``suspension``,
-    ``tyres`` and ``rotations``.
-
-    Parameters
-    ----------
-    method : str
-        ``"time"`` (simulation of a profile) or ``"frequency"`` (random response to a road
-        PSD; VDV and peaks are then Gaussian estimates over ``duration``).
-    speed : float
-        m/s.
-    duration : float
-        s.
-    road : dict
-        The road's description.
-    comfort_dof : str
-        The dof whose acceleration is weighted.
-    weighted_rms_acceleration : float
-        a_w, m/s² (ISO 2631-1 Wk).
-    vdv : float
-        Vibration dose value, m/s^1.75.
-    crest_factor, mtvv : float or None
-        Peak/r.m.s. and maximum transient vibration value (m/s², 1 s running r.m.s.); None on
-        the frequency path.
-    suspension_travel_rms, suspension_travel_peak : float
-        m.
-    dynamic_tyre_load_ratio_rms : float
-        r.m.s. dynamic over static tyre load.
-    wheel_lift_off : bool
-        Whether the dynamic load exceeds the static one (frequency path: the ratio reaches 1/3).
-    lift_off_fraction : float
-        Fraction of the time with lift-off.
-    comfort, suspension, tyres, rotations : dict, optional
-        Per-channel metrics.
-    model : str, optional
-        The vehicle's name.
-    series : dict, optional
-        Time histories (time path) or PSDs (frequency path) for plotting.
-    frequency_domain : RideMetrics, optional
-        The frequency-path result attached by :func:`ride_assessment`.
-
-    Examples
-    --------
-    >>> import vibrolab as vl
-    >>> car = vl.load_model("quarter-car-2dof")
-    >>> m = vl.ride_random(car, 20.0, road_class="C")
-    >>> m.method, m.comfort_dof, round(m.weighted_rms_acceleration, 3), round(m.suspension_travel_rms * 1e3, 2)
-    ('frequency', 'body', 1.16, 12.1)
-    """
-
-    method: str
-    speed: float
-    duration: float
-    road: dict
-    comfort_dof: str
-    weighted_rms_acceleration: float
-    vdv: float
-    crest_factor: float | None
-    mtvv: float | None
-    suspension_travel_rms: float
-    suspension_travel_peak: float
-    dynamic_tyre_load_ratio_rms: float
-    wheel_lift_off: bool
-    lift_off_fraction: float
-    comfort: dict = field(default_factory=dict)
-    suspension: dict = field(default_factory=dict)
-    tyres: dict = field(default_factory=dict)
-    rotations: dict = field(default_factory=dict)
-    model: str = ""
-    series: dict = field(default_factory=dict, repr=False, compare=False)
-    #: The frequency-domain result for the same road's PSD, beside a time-domain result.
-    frequency_domain: "RideMetrics | None" = field(default=None, repr=False, compare=False)
-
-    @property
-    def comfort_band(self) -> str:
-        return comfort_band(self.weighted_rms_acceleration)
-
-    #: JSON key -> attribute (``to_dict`` adds the notes and the frequency-domain twin)
-    JSON_KEYS = {
-        "model": "model",
-        "method": "method",
-        "speed_m_s": "speed",
-        "duration_s": "duration",
-        "road": "road",
-        "comfort_dof": "comfort_dof",
-        "weighting": constant("Wk"),
-        "weighted_rms_acceleration_m_s2": "weighted_rms_acceleration",
-        "vdv_m_s1_75": "vdv",
-        "crest_factor": "crest_factor",
-        "mtvv_m_s2": "mtvv",
-        "comfort_band": "comfort_band",
-        "suspension_travel_rms_m": "suspension_travel_rms",
-        "suspension_travel_peak_m": "suspension_travel_peak",
-        "dynamic_tyre_load_ratio_rms": "dynamic_tyre_load_ratio_rms",
-        "wheel_lift_off": "wheel_lift_off",
-        "lift_off_fraction": "lift_off_fraction",
-        "comfort": "comfort",
-        "suspension": "suspension",
-        "tyres": "tyres",
-        "rotations": "rotations",
-    }
-
-    def to_dict(self) -> dict:
-        d = json_dict(self, self.JSON_KEYS)
-        if self.method == "frequency":
-            d["notes"] = ("frequency-domain random response: r.m.s. values exact for the road PSD; VDV, peak travel "
-                          "and lift-off fraction are Gaussian estimates over duration_s")
-        if self.frequency_domain is not None:
-            fd = self.frequency_domain.to_dict()
-            d["frequency_domain"] = {k: fd[k] for k in FREQUENCY_DOMAIN_KEYS}
-        return d
-
-    def summary(self) -> str:
-        lines = [f"{self.model or 'model'} at {self.speed:g} m/s on {self.road.get('name', self.road.get('type', 'road'))} ({self.method} domain)",
-                 f"  weighted r.m.s. acceleration ({self.comfort_dof}, Wk): {self.weighted_rms_acceleration:.4g} m/s²  [{self.comfort_band}]",
-                 f"  VDV: {self.vdv:.4g} m/s^1.75",
-                 f"  suspension travel r.m.s. / peak: {self.suspension_travel_rms:.4g} / {self.suspension_travel_peak:.4g} m",
-                 f"  dynamic tyre load r.m.s. / static: {self.dynamic_tyre_load_ratio_rms:.4g}"
-                 + ("  (wheel lift-off)" if self.wheel_lift_off else "")]
-        if self.frequency_domain is not None:
-            f = self.frequency_domain
-            lines.append(f"  frequency domain: weighted r.m.s. {f.weighted_rms_acceleration:.4g} m/s², travel r.m.s. "
-                         f"{f.suspension_travel_rms:.4g} m, tyre load ratio {f.dynamic_tyre_load_ratio_rms:.4g}")
-        return "\n".join(lines)
-
-    def to_dataframe(self):
-        """The per-channel metrics as a long table: one row per (group, channel, quantity) with
-        its ``value``; groups are ``comfort``, ``suspension``, ``tyres``, ``rotations``, and the
-        headline numbers of :meth:`to_dict` come first as group ``"ride"`` (channel "")."""
-        import pandas as pd
-
-        d = self.to_dict()
-        rows = [("ride", "", k, v) for k, v in d.items()
-                if not isinstance(v, (dict, list)) and k not in ("model", "method", "comfort_dof", "weighting", "notes")]
-        for group in ("comfort", "suspension", "tyres", "rotations"):
-            for channel, values in (d.get(group) or {}).items():
-                rows += [(group, channel, k, v) for k, v in values.items()]
-        return pd.DataFrame(rows, columns=["group", "channel", "quantity", "value"])
-
-    def plot(self, ax=None, **style):
-        """Time histories or PSDs (:func:`vibrolab.plotting.ride.plot_ride`); returns the Figure."""
-        from ..plotting.ride import plot_ride
-
-        return plot_ride(self, ax=ax, **style)
+from .ride_frequency import _davenport_peak, ride_frequency_grid, ride_random, road_input_psd  # noqa: F401  (re-exported)
+from .ride_metrics import (  # noqa: F401  (the layout helpers and the result; importable from here as before)
+    FREQUENCY_DOMAIN_KEYS,
+    GRAVITY,
+    LEAD_IN,
+    RIDE_DOCS,
+    RideMetrics,
+    _element_names,
+    _speed,
+    contact_elements,
+    road_base_inputs,
+    static_forces,
+    suspension_elements,
+)
+from .road import N_MAX, N_MIN, ProfileRoad, Road, SineRoad, iso8608_psd, track_coherence  # noqa: F401
 
 
 # ---------------------------------------------------------------------- time path
@@ -289,6 +87,7 @@ def default_duration(road: Road, system, speed_m_s: float) -> float:
     return extent / speed_m_s + 3.0
 
 
+@fill_doc(**RIDE_DOCS)
 @renamed_arguments(speed="speed_m_s")
 def ride_time_response(system, road: Road, speed_m_s: float, *, duration: float | None = None,
                        fs: float = 1000.0, gravity: float = GRAVITY, keep_series: bool = True) -> RideMetrics:
@@ -296,25 +95,20 @@ def ride_time_response(system, road: Road, speed_m_s: float, *, duration: float 
 
     Parameters
     ----------
-    system : System
-        A vehicle model.
+    %(ride_system)s
     road : Road
         A road (:func:`bump`, :class:`SineRoad`, :func:`iso8608_road`, :func:`read_road_csv`, ...).
-    speed_m_s : float
-        v, m/s (> 0).
+    %(ride_speed)s
     duration : float, optional
         s (default: long enough for the road's features and the decay after them).
     fs : float, optional
         Simulation and evaluation rate, Hz (>= 500 Hz keeps the digital Wk filter within
         1–2 % of the standard's analogue magnitude up to 80 Hz).
-    gravity : float, optional
-        m/s², for the static tyre loads.
+    %(ride_gravity)s
     keep_series : bool, optional
         Keep the time histories for plotting.
 
-    Returns
-    -------
-    RideMetrics
+    %(ride_returns)s
 
     Raises
     ------
@@ -484,209 +278,17 @@ def _finite(x):
     return x if math.isfinite(x) else None
 
 
-# ---------------------------------------------------------------------- frequency path
-@renamed_arguments(speed="speed_m_s")
-def ride_frequency_grid(system, speed_m_s: float, n_min: float = N_MIN, n_max: float = N_MAX, points: int = 1200):
-    """Log-spaced temporal frequencies v·n over the road band, refined around every damped mode."""
-    v = _speed(speed_m_s)
-    f_lo, f_hi = v * n_min, v * n_max
-    grid = [np.geomspace(f_lo, f_hi, points)]
-    try:
-        from scipy.linalg import eigvals
-
-        M, C, K = (system.dense(a) for a in ("mass_matrix", "damping_matrix", "stiffness_matrix"))
-        n = M.shape[0]
-        Minv = np.linalg.inv(M)
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-        lam = eigvals(A)
-        for s in lam[lam.imag > 0]:
-            wn = abs(s)
-            zeta = -s.real / wn if wn > 0 else 1.0
-            fr = s.imag / (2 * math.pi)
-            half = max(zeta, 1e-4) * wn / (2 * math.pi)
-            grid.append(fr + half * np.linspace(-8, 8, 81))
-    except (np.linalg.LinAlgError, ValueError):
-        pass
-    f = np.concatenate(grid)
-    f = np.unique(f[(f >= f_lo) & (f <= f_hi)])
-    return f
-
-
-@renamed_arguments(speed="speed_m_s")
-def road_input_psd(system, frequency_hz, speed_m_s: float, *, road_class="C", convention="geometric_mean",
-                   reference_psd=None, waviness=2.0, track_width=None):
-    """Cross-PSD matrix (n_base, n_base, n_f) of the road inputs at ``speed`` (m²/Hz).
-
-    Temporal PSD of one track: G_u(f) = Gd(n)/v with n = f/v (ISO 8608 §; a profile at speed v
-    maps distance to time, Newland ch. 5 for the change of variable).  Wheels on one track are
-    delayed copies (delay −x_j/v); the two tracks (y of opposite sign) are linked by the
-    isotropic-surface ρ(n) of :func:`vibrolab.vehicle.road.track_coherence`, with ``track_width``
-    defaulting to the distance between the left and right wheels.
-    """
-    from ..analysis.random import delayed_input_psd
-
-    v = _speed(speed_m_s)
-    f = np.asarray(frequency_hz, dtype=float)
-    wheels = wheel_inputs(system)
-    n = f / v
-    g = iso8608_psd(n, road_class, convention=convention, waviness=waviness, reference_psd=reference_psd) / v
-    ys = np.array([w.y for w in wheels])
-    groups = np.where(ys > 1e-9, 1, np.where(ys < -1e-9, -1, 0))
-    if track_width is None:
-        left, right = ys[ys > 1e-9], ys[ys < -1e-9]
-        track_width = (left.mean() - right.mean()) if left.size and right.size else 0.0
-    rho = track_coherence(n, track_width)
-    # a wheel on the centre line (y = 0) is on the "same" track as everything else
-    if np.any(groups == 0) and np.any(groups != 0):
-        groups = np.where(groups == 0, 1, groups)
-    delays = np.array([-w.x / v for w in wheels])
-    return delayed_input_psd(f, g, delays, groups=groups, cross_coherence=rho)
-
-
-def _davenport_peak(sigma, m0, m2, duration):
-    """Expected largest |x| of a stationary Gaussian process over ``duration`` (Davenport 1964,
-    *Proc. ICE* 28:187–196): σ(√(2 ln ν T) + γ/√(2 ln ν T)), ν = 2·(1/2π)√(m2/m0) counting both
-    signs, γ = 0.5772."""
-    if sigma <= 0 or m0 <= 0:
-        return 0.0
-    nu = 2.0 * math.sqrt(max(m2, 0.0) / m0) / (2 * math.pi)
-    x = 2.0 * math.log(max(nu * duration, 1.0 + 1e-9))
-    r = math.sqrt(x)
-    return float(sigma * (r + 0.5772 / r)) if r > 0 else float(sigma)
-
-
-@renamed_arguments(speed="speed_m_s")
-def ride_random(system, speed_m_s: float, *, road_class="C", convention="geometric_mean", reference_psd=None,
-                waviness=2.0, n_min=N_MIN, n_max=N_MAX, track_width=None, duration: float = 60.0,
-                frequency_hz=None, gravity: float = GRAVITY, keep_series: bool = True) -> RideMetrics:
-    """Ride metrics from the random response to an ISO 8608 road PSD (frequency domain).
-
-    Parameters
-    ----------
-    system : System
-        A vehicle model (library ``quarter-car-2dof``, ``half-car``, ``full-car``, or a file
-        with ``kind = "vehicle"`` metadata).
-    speed_m_s : float
-        v, m/s (> 0).
-    road_class : str, optional
-        ISO 8608 class ``"A"`` … ``"H"``.
-    convention, reference_psd, waviness, n_min, n_max : optional
-        The road PSD, as in :func:`iso8608_road`.
-    track_width : float, optional
-        m: partially coherent left and right tracks (full car).
-    duration : float, optional
-        s, for the Gaussian VDV, peak and lift-off estimates (default 60).
-    frequency_hz : array_like, optional
-        The integration grid, Hz (default: fine near every mode).
-    gravity : float, optional
-        m/s², for the static tyre loads.
-    keep_series : bool, optional
-        Keep the PSDs for plotting.
-
-    Returns
-    -------
-    RideMetrics
-
-    Raises
-    ------
-    ParameterError
-        A non-positive speed, an unknown class.
-
-    Notes
-    -----
-    At speed v the road PSD in time is G(f) = Gd(f/v)/v.  r.m.s. values are the exact
-    integrals √∫ W(f)² H(f)² G(f) df over [v·n_min, v·n_max] (Newland, *An Introduction to
-    Random Vibrations*, 3rd ed., ch. 7; W the ISO 2631-1 weighting); VDV ≈ (3σ⁴T)^¼
-    (fourth moment of a Gaussian); the peak travel is Davenport's expected maximum; the
-    lift-off fraction is ½·erfc(1/(√2·ratio)), flagged at ratio 1/3 (the "3σ" limit).
-
-    Examples
-    --------
-    Checked against √∫ Wk² ω⁴ T_body² G df evaluated independently with numpy:
-
-    >>> import vibrolab as vl
-    >>> car = vl.load_model("quarter-car-2dof")
-    >>> m = vl.ride_random(car, 20.0, road_class="C")
-    >>> round(m.weighted_rms_acceleration, 3), round(m.suspension_travel_rms, 5)
-    (1.16, 0.0121)
-    """
-    from ..analysis.random import base_receptance, output_frf, random_response
-
-    v = _speed(speed_m_s)
-    f = ride_frequency_grid(system, v, n_min, n_max) if frequency_hz is None else np.asarray(frequency_hz, float)
-    S = road_input_psd(system, f, v, road_class=road_class, convention=convention, reference_psd=reference_psd,
-                       waviness=waviness, track_width=track_width)
-    cdofs = comfort_dofs(system)
-    rots = body_rotations(system)
-    sus = suspension_elements(system)
-    tyr = contact_elements(system)
-    outputs = ([f"{d}:acceleration" for d in cdofs] + [d for d in rots] + [f"{d}:acceleration" for d in rots]
-               + sus + [f"{n}:force" for n in tyr])
-    Hq = base_receptance(system, f, list(system.bases))
-    H = output_frf(system, f, outputs, list(system.bases), receptance=Hq)
-    res = random_response(system, f, S, outputs=outputs, frf=H)
-    wk2 = weighting_magnitude("Wk", f) ** 2
-    we2 = weighting_magnitude("We", f) ** 2
-
-    def integ(g):
-        return float(math.sqrt(max(np.trapezoid(g, f), 0.0)))
-
-    comfort = {}
-    for d in cdofs:
-        g = res.psd[res.outputs.index(f"{d}:acceleration")]
-        aw = integ(wk2 * g)
-        comfort[d] = {"weighted_rms_acceleration_m_s2": aw, "rms_acceleration_m_s2": integ(g),
-                      "vdv_m_s1_75": (3.0 * aw ** 4 * duration) ** 0.25, "crest_factor": None, "mtvv_m_s2": None}
-    rotations = {}
-    for d in rots:
-        ga = res.psd[res.outputs.index(f"{d}:acceleration")]
-        rotations[d] = {"rms_rad": res[d], "acceleration_rms_rad_s2": integ(ga),
-                        "weighted_rms_acceleration_rad_s2": integ(we2 * ga)}
-    suspension = {}
-    for n in sus:
-        sig = res[n]
-        peak = _davenport_peak(sig, res.spectral_moment(n, 0), res.spectral_moment(n, 2), duration)
-        suspension[n] = {"travel_rms_m": sig, "travel_peak_m": peak}
-    static = static_forces(system, tyr, gravity)
-    tyres = {}
-    for n in tyr:
-        sig = res[f"{n}:force"]
-        ratio = sig / abs(static[n]) if static[n] else math.nan
-        p = 0.5 * math.erfc(1.0 / (math.sqrt(2.0) * ratio)) if ratio > 0 else 0.0
-        tyres[n] = {"static_load_n": abs(static[n]), "lift_off_dynamic_force_n": -static[n], "dynamic_load_rms_n": sig, "dynamic_load_ratio_rms": ratio,
-                    "lift_off": bool(ratio >= 1.0 / 3.0), "lift_off_fraction": p}
-    road = {"type": "iso8608", "name": f"ISO 8608 class {str(road_class).upper() if reference_psd is None else 'custom'}",
-            "road_class": str(road_class).upper() if reference_psd is None else "custom", "convention": convention,
-            "reference_psd_m3": float(reference_psd) if reference_psd is not None else float(iso8608_psd([0.1], road_class, convention=convention)[0]),
-            "waviness": waviness, "n_min_cycles_m": n_min, "n_max_cycles_m": n_max}
-    c0 = comfort[cdofs[0]]
-    series = {"frequency_hz": f, "psd": {o: res.psd[i] for i, o in enumerate(res.outputs)},
-              "weighting_wk": np.sqrt(wk2)} if keep_series else {}
-    lift_frac = max((t["lift_off_fraction"] for t in tyres.values()), default=0.0)
-    return RideMetrics(
-        method="frequency", speed=v, duration=float(duration), road=road, comfort_dof=cdofs[0],
-        weighted_rms_acceleration=c0["weighted_rms_acceleration_m_s2"], vdv=c0["vdv_m_s1_75"],
-        crest_factor=None, mtvv=None,
-        suspension_travel_rms=max((s["travel_rms_m"] for s in suspension.values()), default=math.nan),
-        suspension_travel_peak=max((s["travel_peak_m"] for s in suspension.values()), default=math.nan),
-        dynamic_tyre_load_ratio_rms=max((t["dynamic_load_ratio_rms"] for t in tyres.values()), default=math.nan),
-        wheel_lift_off=any(t["lift_off"] for t in tyres.values()), lift_off_fraction=lift_frac,
-        comfort=comfort, suspension=suspension, tyres=tyres, rotations=rotations, model=system.name, series=series,
-    )
-
-
+@fill_doc(**RIDE_DOCS)
 @renamed_arguments(speed="speed_m_s")
 def ride(system, road: Road, speed_m_s: float, *, duration=None, fs: float = 1000.0, seed=None, method: str = "auto"):
     """Ride metrics of a vehicle on a road at a speed: the one entry point.
 
     Parameters
     ----------
-    system : System
-        A vehicle model.
+    %(ride_system)s
     road : Road or str
         A :class:`~vibrolab.vehicle.road.Road`, or an ISO 8608 class letter.
-    speed_m_s : float
-        v, m/s (> 0).
+    %(ride_speed)s
     duration : float, optional
         s.
     fs : float, optional
@@ -697,9 +299,7 @@ def ride(system, road: Road, speed_m_s: float, *, duration=None, fs: float = 100
         ``"time"`` simulates the profile; ``"frequency"`` uses the road's PSD (ISO 8608
         roads only); ``"auto"`` (default) = time.
 
-    Returns
-    -------
-    RideMetrics
+    %(ride_returns)s
 
     Raises
     ------
