@@ -37,20 +37,26 @@ that starts there) except at the last sample, where the left limit is used.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
-from ..exceptions import ModelError, SignalError, VibrolabWarning
+from ..exceptions import ModelError, SignalError
 from ..validation import require_int
 from . import _inputs
 from ._inputs import build_loads, check_hold, check_time, end_weights
 from ._modal_forms import ModalForms, eom_operator
 from ._outputs import output_rows, row_outputs as _row_outputs
+from ._time_coefficients import (  # noqa: F401  (importable from here as before)
+    COARSE_FACTOR,
+    _dense,
+    _undamped_modes,
+    _van_loan_dense,
+    _van_loan_modal,
+    _warn_coarse,
+)
+from .time_reference import reference_response
 from .time_response import QUANTITIES, Deferred
 
-#: dt > T_min / COARSE_FACTOR triggers the coarse-step warning.
-COARSE_FACTOR = 10.0
 #: from this many modes the recurrence runs time-outer / modes-inner (vectorised across modes)
 TIME_OUTER_FROM = 64
 #: samples per compiled chunk when a progress callback is given
@@ -58,84 +64,6 @@ CHUNK = 1_000_000
 
 
 from .time_response import TimeResponse  # noqa: E402,F401  (the result; kept importable from here)
-
-
-# ---------------------------------------------------------------------------- coefficients
-def _dense(system, attr):
-    return np.asarray(system.dense(attr), dtype=float)
-
-
-def _undamped_modes(M, K, where="model"):
-    import scipy.linalg as sla
-
-    try:
-        w2, phi = sla.eigh(K, M)
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ModelError(f"{where}: the mass matrix must be symmetric positive definite ({exc})") from None
-    scale = max(float(np.max(np.abs(w2))), 1e-300)
-    w2 = np.where(np.abs(w2) < 1e-11 * scale, 0.0, w2)
-    return w2, phi
-
-
-def _warn_coarse(w2, dt, *, stacklevel=4):
-    """VibrolabWarning when dt > T_min/10 for the highest mode (it stays exact for the held
-    input, but the sampled input cannot describe motion at that mode's frequency)."""
-    if w2.size == 0:
-        return
-    r = int(np.argmax(w2))
-    if w2[r] <= 0:
-        return
-    omega = math.sqrt(w2[r])
-    period = 2.0 * math.pi / omega
-    if dt > period / COARSE_FACTOR:
-        warnings.warn(
-            f"time step dt = {dt:.4g} s is coarse for mode {r + 1} ({omega / (2 * math.pi):.4g} Hz, period "
-            f"{period:.4g} s): the response is exact for the held input, but use dt <= {period / COARSE_FACTOR:.3g} s "
-            f"(T/{COARSE_FACTOR:g}) to resolve that mode",
-            VibrolabWarning,
-            stacklevel=stacklevel,
-        )
-
-
-def _van_loan_modal(kr, cr, dt, order=4):
-    """Per-mode transition block and input integrals from one batched expm (Van Loan 1978).
-
-    Mode r: states (η, η'), A = [[0, 1], [−kr, −cr]], B = [0, 1]; input chain of ``order``
-    integrators.  Returns (p00, p01, p10, p11, Gx (order, nm), Gv (order, nm))."""
-    import scipy.linalg as sla
-
-    nm = kr.size
-    s = 2 + order
-    E = np.zeros((nm, s, s))
-    E[:, 0, 1] = 1.0
-    E[:, 1, 0] = -kr
-    E[:, 1, 1] = -cr
-    E[:, 1, 2] = 1.0
-    for j in range(order - 1):
-        E[:, 2 + j, 3 + j] = 1.0
-    X = sla.expm(E * dt)
-    p = [np.ascontiguousarray(X[:, a, b]) for a, b in ((0, 0), (0, 1), (1, 0), (1, 1))]
-    Gx = np.ascontiguousarray(X[:, 0, 2:].T)
-    Gv = np.ascontiguousarray(X[:, 1, 2:].T)
-    return (*p, Gx, Gv)
-
-
-def _van_loan_dense(A, B, dt, order):
-    """Φ = e^{A dt} and Γ_j (j < order) for input B·Σ c_j τ^j/j! (Van Loan 1978)."""
-    import scipy.linalg as sla
-
-    ns, ni = B.shape
-    size = ns + order * ni
-    E = np.zeros((size, size))
-    E[:ns, :ns] = A
-    E[:ns, ns : ns + ni] = B
-    for j in range(order - 1):
-        r0 = ns + j * ni
-        E[r0 : r0 + ni, r0 + ni : r0 + 2 * ni] = np.eye(ni)
-    X = sla.expm(E * dt)
-    Phi = X[:ns, :ns].copy()
-    Gam = [X[:ns, ns + j * ni : ns + (j + 1) * ni].copy() for j in range(order)]
-    return Phi, Gam
 
 
 # ---------------------------------------------------------------------------- solver
@@ -494,65 +422,6 @@ class LinearSolver:
         phys = {q: arr for q, arr in (("displacement", Q), ("velocity", V), ("acceleration", Acc)) if q in quantities}
         derived = _row_outputs(self.rows, n, nt, (("rq", Q), ("rv", V), ("ra", Acc)), loads, len(self.system.bases))
         return phys, derived
-
-
-# ---------------------------------------------------------------------------- reference
-def reference_response(system, time, *, forces=None, base=None, initial_displacement=None,
-                       initial_velocity=None, hold="linear", outputs=None) -> TimeResponse:
-    """Plain numpy reference: state-space ``scipy.linalg.expm`` (Van Loan) and a Python loop
-    over the steps.  Slow; the fast paths are tested against it."""
-    import scipy.linalg as sla
-
-    hold = check_hold(hold)
-    t, dt = check_time(time)
-    loads = build_loads(system, t, dt, hold, forces=forces, base=base,
-                        initial_displacement=initial_displacement, initial_velocity=initial_velocity)
-    n = system.n_dof
-    M, K, C = _dense(system, "mass_matrix"), _dense(system, "stiffness_matrix"), _dense(system, "damping_matrix")
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-    B = np.vstack([np.zeros((n, n)), Minv])
-    order = 4
-    size = 2 * n + order * n
-    E = np.zeros((size, size))
-    E[: 2 * n, : 2 * n] = A
-    E[: 2 * n, 2 * n : 3 * n] = B
-    for j in range(order - 1):
-        r0 = 2 * n + j * n
-        E[r0 : r0 + n, r0 + n : r0 + 2 * n] = np.eye(n)
-    X = sla.expm(E * dt)
-    Phi = X[: 2 * n, : 2 * n]
-    Gam = [X[: 2 * n, 2 * n + j * n : 2 * n + (j + 1) * n] for j in range(order)]
-    S = loads.signals
-    terms = list(loads.terms)
-    if loads.full_force is not None:
-        k0 = S.shape[0]
-        S = np.vstack([S, loads.full_force])
-        fa, fb = loads.full_rule
-        terms += [(k0 + d, np.eye(n)[d], fa, fb) for d in range(n)]
-    nt = t.size
-    Z = np.zeros((nt, 2 * n))
-    F = np.zeros((nt, n))
-    z = np.concatenate([loads.q0, loads.v0])
-    w = end_weights(dt)
-    for k in range(nt):
-        Z[k] = z
-        if k == nt - 1:
-            for i, b, al, be in terms:
-                F[k] += b * ((al @ w) * S[i, k - 1] + (be @ w) * S[i, k])
-            break
-        c = np.zeros((order, n))
-        for i, b, al, be in terms:
-            c += np.outer(al * S[i, k] + be * S[i, k + 1], b)
-        F[k] = c[0]
-        z = Phi @ z + sum(Gam[j] @ c[j] for j in range(order))
-    Q, V = Z[:, :n].T.copy(), Z[:, n:].T.copy()
-    Acc = Minv @ (F.T - C @ V - K @ Q)
-    rows = output_rows(system, outputs)
-    derived = _row_outputs(rows, n, nt, (("rq", Q), ("rv", V), ("ra", Acc)), loads, len(system.bases))
-    return TimeResponse(time=t, dofs=system.dofs, displacement=Q, velocity=V, acceleration=Acc, outputs=derived,
-                        output_units={r.name: r.unit for r in rows}, dof_kinds=system.dof_kinds,
-                        method="reference", hold=hold, model=system.name)
 
 
 # ---------------------------------------------------------------------------- simulate
