@@ -268,31 +268,8 @@ def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int
     A 35/70-tooth gear pair with the input at 1500 rpm: GMF = 35 × 25 Hz = 875 Hz, output
     12.5 Hz.
 
-    >>> import os, tempfile
     >>> import vibrolab as vl
-    >>> text = '''
-    ... [machine]
-    ... name = "gearbox"
-    ... [[shaft]]
-    ... name = "input"
-    ... speed = "1500 rpm"
-    ... [[shaft]]
-    ... name = "output"
-    ... [[gear]]
-    ... name = "pinion"
-    ... teeth = 35
-    ... shaft = "input"
-    ... meshes_with = "wheel"
-    ... [[gear]]
-    ... name = "wheel"
-    ... teeth = 70
-    ... shaft = "output"
-    ... '''
-    >>> with tempfile.TemporaryDirectory() as folder:
-    ...     path = os.path.join(folder, "gearbox.toml")
-    ...     with open(path, "w") as f:
-    ...         _ = f.write(text)
-    ...     machine = vl.load_machine(path)
+    >>> machine = vl.load_machine("examples/gearbox.toml")    # a 35/70 gear pair, input at 1500 rpm
     >>> ff = vl.fault_frequencies(machine)
     >>> ff.shafts["output"]["speed_hz"], ff.gears["pinion"]["gear_mesh_hz"], ff.gears["pinion"]["hunting_tooth_hz"]
     (12.5, 875.0, 12.5)
