@@ -16,8 +16,24 @@ import math
 
 import numpy as np
 
+from ._docs import fill_doc
 from .exceptions import ParameterError
 from .validation import require_number
+
+#: the docstring fragments of the ratio functions (:func:`vibrolab._docs.fill_doc`)
+_fill = fill_doc(
+    ratio_params="""frequency_ratio : float or array_like
+    r = Ω/ωn, dimensionless (finite, >= 0).
+damping_ratio : float or array_like
+    ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.""",
+    ratio_raises="""Raises
+------
+ParameterError
+    A negative or non-finite ratio.""",
+    ratio_returns="""Returns
+-------
+float or ndarray""",
+)
 
 # ----------------------------------------------------------------------------- validation
 def _real(value, name: str, unit: str, where: str) -> float:
@@ -64,26 +80,19 @@ def _denominator(r, z):
     return np.hypot(1.0 - r * r, 2.0 * z * r)
 
 
+@_fill
 def magnification_factor(frequency_ratio, damping_ratio):
     """Dynamic magnification X k / F0 of a harmonically forced SDOF system.
 
     Parameters
     ----------
-    frequency_ratio : float or array_like
-        r = Ω/ωn, dimensionless (finite, >= 0).
-    damping_ratio : float or array_like
-        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+    %(ratio_params)s
 
-    Returns
-    -------
-    float or ndarray
+    %(ratio_returns)s
         MF = 1/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs (a float for scalars);
         ``inf`` undamped at r = 1.
 
-    Raises
-    ------
-    ParameterError
-        A negative or non-finite ratio.
+    %(ratio_raises)s
 
     Notes
     -----
@@ -108,25 +117,18 @@ def magnification_factor(frequency_ratio, damping_ratio):
         return _out(1.0 / _denominator(r, z))
 
 
+@_fill
 def phase_angle(frequency_ratio, damping_ratio):
     """Phase lag φ (rad) of the displacement behind the force of a forced SDOF system.
 
     Parameters
     ----------
-    frequency_ratio : float or array_like
-        r = Ω/ωn, dimensionless (finite, >= 0).
-    damping_ratio : float or array_like
-        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+    %(ratio_params)s
 
-    Returns
-    -------
-    float or ndarray
+    %(ratio_returns)s
         φ = atan2(2ζr, 1 − r²) in [0, π] rad, the broadcast shape of the inputs.
 
-    Raises
-    ------
-    ParameterError
-        A negative or non-finite ratio.
+    %(ratio_raises)s
 
     Notes
     -----
@@ -151,25 +153,18 @@ def phase_angle(frequency_ratio, damping_ratio):
     return _out(phi)
 
 
+@_fill
 def transmissibility(frequency_ratio, damping_ratio):
     """Force (or displacement) transmissibility of an SDOF isolator.
 
     Parameters
     ----------
-    frequency_ratio : float or array_like
-        r = Ω/ωn, dimensionless (finite, >= 0).
-    damping_ratio : float or array_like
-        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+    %(ratio_params)s
 
-    Returns
-    -------
-    float or ndarray
+    %(ratio_returns)s
         TR = √(1 + (2ζr)²)/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs.
 
-    Raises
-    ------
-    ParameterError
-        A negative or non-finite ratio.
+    %(ratio_raises)s
 
     Notes
     -----
@@ -205,26 +200,19 @@ def transmissibility_phase(frequency_ratio, damping_ratio):
     return _out(phi)
 
 
+@_fill
 def normalized_unbalance_amplitude(frequency_ratio, damping_ratio):
     """Amplitude ratio M X/(m e) of a machine with a rotating unbalance.
 
     Parameters
     ----------
-    frequency_ratio : float or array_like
-        r = Ω/ωn, dimensionless (finite, >= 0).
-    damping_ratio : float or array_like
-        ζ, dimensionless (finite, >= 0); broadcast against ``frequency_ratio``.
+    %(ratio_params)s
 
-    Returns
-    -------
-    float or ndarray
+    %(ratio_returns)s
         M X/(m e) = r²/√((1 − r²)² + (2ζr)²), the broadcast shape of the inputs; M is the
         total mass of the machine (the SDOF mass), m e the unbalance (kg·m).
 
-    Raises
-    ------
-    ParameterError
-        A negative or non-finite ratio.
+    %(ratio_raises)s
 
     Notes
     -----
@@ -248,6 +236,7 @@ def normalized_unbalance_amplitude(frequency_ratio, damping_ratio):
         return _out(r * r / _denominator(r, z))
 
 
+@_fill
 def relative_motion_ratio(frequency_ratio, damping_ratio):
     """Relative motion Z/Y of a base-excited SDOF, r² MF  (Rao §3.6)."""
     return normalized_unbalance_amplitude(frequency_ratio, damping_ratio)
