@@ -372,18 +372,9 @@ class SDOF:
         """Steady state under F0 sin(Ωt + ψ), Ω in rad/s (Rao §3.4, §9.10)."""
         f0 = _non_negative(force_amplitude, "force_amplitude", "N")
         w, r, mf, tr, phi, phi_t = self._harmonic(angular_frequency)
-        return SteadyState(
-            force_amplitude=f0,
-            frequency=w,
-            frequency_ratio=r,
-            magnification_factor=mf,
-            phase=phi,
-            amplitude=f0 / self._k * mf,
-            transmissibility=tr,
-            transmitted_force_amplitude=f0 * tr,
-            transmitted_force_phase=phi_t,
-            isolation_percent=100.0 * (1.0 - tr),
-        )
+        return SteadyState(force_amplitude=f0, frequency=w, frequency_ratio=r, magnification_factor=mf, phase=phi,
+                           amplitude=f0 / self._k * mf, transmissibility=tr, transmitted_force_amplitude=f0 * tr,
+                           transmitted_force_phase=phi_t, isolation_percent=100.0 * (1.0 - tr))
 
     @renamed_arguments(frequency="angular_frequency")
     def steady_state_amplitude(self, force_amplitude, angular_frequency) -> float:
@@ -407,19 +398,10 @@ class SDOF:
         w, r, mf, tr, phi, phi_t = self._harmonic(angular_frequency)
         nu = normalized_unbalance_amplitude(r, self._zeta)
         force = me * w * w
-        return UnbalanceResponse(
-            unbalance=me,
-            speed=w,
-            frequency_ratio=r,
-            magnification_factor=mf,
-            normalized_amplitude=nu,
-            amplitude=me / self._m * nu,
-            phase=phi,
-            force_amplitude=force,
-            transmissibility=tr,
-            transmitted_force_amplitude=force * tr,
-            transmitted_force_phase=phi_t,
-        )
+        return UnbalanceResponse(unbalance=me, speed=w, frequency_ratio=r, magnification_factor=mf,
+                                 normalized_amplitude=nu, amplitude=me / self._m * nu, phase=phi,
+                                 force_amplitude=force, transmissibility=tr,
+                                 transmitted_force_amplitude=force * tr, transmitted_force_phase=phi_t)
 
     @renamed_arguments(frequency="angular_frequency")
     def base_motion_response(self, base_amplitude, angular_frequency) -> BaseMotionResponse:

@@ -113,16 +113,8 @@ def isolator_design(mass, frequency, target_transmissibility, damping_ratio=0.0,
     r = math.sqrt(s)
     wn = w / r
     k = m * wn * wn
-    return IsolatorDesign(
-        mass=m,
-        frequency=w,
-        target_transmissibility=t,
-        damping_ratio=z,
-        frequency_ratio=r,
-        natural_frequency=wn,
-        stiffness=k,
-        static_deflection=g / (wn * wn),
-        damping=z * 2.0 * m * wn,
-    )
+    return IsolatorDesign(mass=m, frequency=w, target_transmissibility=t, damping_ratio=z, frequency_ratio=r,
+                          natural_frequency=wn, stiffness=k, static_deflection=g / (wn * wn),
+                          damping=z * 2.0 * m * wn)
 
 

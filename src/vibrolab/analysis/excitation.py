@@ -24,7 +24,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .._docs import fill_doc
 from ..exceptions import SignalError
+
+#: the timing of a pulse, shared by the pulse docstrings (:func:`vibrolab._docs.fill_doc`)
+_fill_pulse = fill_doc(pulse_timing="""duration : float
+    Pulse length, s (> 0).
+start : float, optional
+    When the pulse begins, s (default 0).""")
 
 #: codes understood by the compiled evaluator in ``_dopri.py``
 CODE_SAMPLED, CODE_HARMONIC, CODE_STEP, CODE_RAMP, CODE_RECT, CODE_HALFSINE, CODE_SWEEP_LIN, CODE_SWEEP_LOG = range(8)
@@ -140,7 +147,7 @@ class Ramp(_TimedShape):
     duration : float
         Rise time, s (> 0).
     start : float, optional
-        s.
+        When the rise begins, s (default 0).
 
     Examples
     --------
@@ -156,6 +163,7 @@ class Ramp(_TimedShape):
         return self.amplitude * s
 
 
+@_fill_pulse
 @dataclass(frozen=True)
 class RectangularPulse(_TimedShape):
     """A rectangular pulse: ``amplitude`` for start <= t < start + duration, 0 elsewhere.
@@ -164,10 +172,7 @@ class RectangularPulse(_TimedShape):
     ----------
     amplitude : float
         In the unit of the input.
-    duration : float
-        Pulse length, s (> 0).
-    start : float, optional
-        s.
+    %(pulse_timing)s
 
     Notes
     -----
@@ -187,6 +192,7 @@ class RectangularPulse(_TimedShape):
         return np.where((t >= self.start) & (t < self.start + self.duration), self.amplitude, 0.0)
 
 
+@_fill_pulse
 @dataclass(frozen=True)
 class HalfSinePulse(_TimedShape):
     """A half-sine pulse A sin(π (t − start)/duration) on the pulse, 0 elsewhere.
@@ -195,10 +201,7 @@ class HalfSinePulse(_TimedShape):
     ----------
     amplitude : float
         Peak A, in the unit of the input.
-    duration : float
-        Pulse length, s (> 0).
-    start : float, optional
-        s.
+    %(pulse_timing)s
 
     Examples
     --------

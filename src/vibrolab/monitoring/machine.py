@@ -256,17 +256,8 @@ def _bearing_from_entry(entry: dict, *, name, designation, shaft, where) -> Bear
     D = _length(entry, ("pitch_diameter", "D"), where)
     angle = entry.get("contact_angle", entry.get("angle", 0.0))
     phi = parse_quantity(angle, "angle", name="contact_angle", where=where) if not isinstance(angle, (int, float)) else math.radians(angle)
-    return Bearing(
-        name=name,
-        n_elements=n,
-        element_diameter=d,
-        pitch_diameter=D,
-        contact_angle=phi,
-        shaft=shaft,
-        designation=designation,
-        source=entry.get("source"),
-        where=where,
-    )
+    return Bearing(name=name, n_elements=n, element_diameter=d, pitch_diameter=D, contact_angle=phi, shaft=shaft,
+                   designation=designation, source=entry.get("source"), where=where)
 
 
 def _length(entry: dict, keys, where) -> float:

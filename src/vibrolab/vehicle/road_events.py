@@ -20,9 +20,6 @@ from ..validation import require_positive
 _fill = fill_doc(
     road_start="""start : float, optional
     Distance of its start, m.""",
-    bump_returns="""Returns
--------
-BumpRoad""",
 )
 
 
@@ -156,7 +153,10 @@ def bump(height: float, length: float, *, shape: str = "cosine", start: float = 
         Gillespie, *Fundamentals of Vehicle Dynamics*, ch. 5) or ``"rectangular"`` (a plank).
     %(road_start)s
 
-    %(bump_returns)s
+    Returns
+    -------
+    BumpRoad
+        A bump of height +H.
 
     Raises
     ------
@@ -189,7 +189,10 @@ def pothole(depth: float, length: float, *, shape: str = "cosine", start: float 
         modelled).
     %(road_start)s
 
-    %(bump_returns)s
+    Returns
+    -------
+    BumpRoad
+        A bump of height −depth: the same shape, downwards.
 
     Raises
     ------
