@@ -75,6 +75,11 @@ def _out(a):
 
 
 # ----------------------------------------------------------------------------- ratio functions
+def _lag(num, den, r, z):
+    """atan2(num, den) in [0, π], and π/2 at an undamped resonance (r = 1, ζ = 0), where both vanish."""
+    return _out(np.where((z == 0) & (r == 1.0), 0.5 * math.pi, np.arctan2(num, den)))
+
+
 def _denominator(r, z):
     # |1 − r² + 2iζr| written as a hypot: no overflow/underflow for large r, exact 0 at r=1, ζ=0.
     return np.hypot(1.0 - r * r, 2.0 * z * r)
@@ -148,9 +153,7 @@ def phase_angle(frequency_ratio, damping_ratio):
     1.5708
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "phase_angle")
-    phi = np.arctan2(2.0 * z * r, 1.0 - r * r)
-    phi = np.where((z == 0) & (r == 1.0), 0.5 * math.pi, phi)
-    return _out(phi)
+    return _lag(2.0 * z * r, 1.0 - r * r, r, z)
 
 
 @_fill
@@ -195,9 +198,7 @@ def transmissibility_phase(frequency_ratio, damping_ratio):
     atan2(2ζr³, 1 − r² + (2ζr)²)  (Rao §3.6; Inman §2.4), in [0, π].
     """
     r, z = _ratio_arrays(frequency_ratio, damping_ratio, "transmissibility_phase")
-    phi = np.arctan2(2.0 * z * r**3, 1.0 - r * r + (2.0 * z * r) ** 2)
-    phi = np.where((z == 0) & (r == 1.0), 0.5 * math.pi, phi)
-    return _out(phi)
+    return _lag(2.0 * z * r**3, 1.0 - r * r + (2.0 * z * r) ** 2, r, z)
 
 
 @_fill
