@@ -273,15 +273,8 @@ def _permute(A, perm):
 
 
 # ---------------------------------------------------------------------------- main entry
-def frequency_response(
-    system,
-    frequency_hz,
-    *,
-    inputs=None,
-    outputs=None,
-    quantity: str = "receptance",
-    method: str = "auto",
-) -> FrequencyResponse:
+def frequency_response(system, frequency_hz, *, inputs=None, outputs=None, quantity: str = "receptance",
+                       method: str = "auto") -> FrequencyResponse:
     """FRF matrix of a system at the given frequencies.
 
     Parameters

@@ -295,6 +295,15 @@ def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int
             FaultLine(f"{b.name} BPFO", b.name, "bearing_outer_race", bf.bpfo_hz, "n·f/2·(1−r)"),
             FaultLine(f"{b.name} BPFI", b.name, "bearing_inner_race", bf.bpfi_hz, "n·f/2·(1+r)"),
         ]
+    gears, gear_lines = _gear_lines(machine, sidebands)
+    lines += gear_lines + _drive_lines(machine)
+    lines.sort(key=lambda ln: ln.frequency_hz)
+    return FaultFrequencies(machine.name, tuple(lines), bearings, gears, shafts)
+
+
+def _gear_lines(machine: Machine, sidebands: int):
+    """The gear table and lines of :func:`fault_frequencies`: GMF, 2×GMF, hunting tooth, sidebands."""
+    lines: list[FaultLine] = []
     gears = {}
     by_name = {g.name: g for g in machine.gears}
     for g in machine.gears:
@@ -317,6 +326,12 @@ def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int
         for k in range(1, sidebands + 1):
             lines.append(FaultLine(f"{g.name} GMF-{k}x", g.name, "gear_sideband", gmf - k * f, f"GMF − {k}·f_shaft({g.shaft})"))
             lines.append(FaultLine(f"{g.name} GMF+{k}x", g.name, "gear_sideband", gmf + k * f, f"GMF + {k}·f_shaft({g.shaft})"))
+    return gears, lines
+
+
+def _drive_lines(machine: Machine) -> list[FaultLine]:
+    """The belt, fan and motor lines of :func:`fault_frequencies`."""
+    lines: list[FaultLine] = []
     for b in machine.belts:
         f = machine.shaft_speed_hz(b.driver_shaft)
         fb = belt_pass_frequency(b.driver_diameter, f, b.length)
@@ -333,5 +348,4 @@ def fault_frequencies(machine: Machine, *, shaft_orders: int = 3, sidebands: int
             slip = m.synchronous_speed_hz - fr
             if slip > 0:
                 lines.append(FaultLine(f"{m.name} pole pass", m.name, "electrical", m.poles * slip, "poles·(2·f_line/poles − f_r)"))
-    lines.sort(key=lambda ln: ln.frequency_hz)
-    return FaultFrequencies(machine.name, tuple(lines), bearings, gears, shafts)
+    return lines
