@@ -52,6 +52,7 @@ from .ride_metrics import (  # noqa: F401  (the layout helpers and the result; i
     _element_names,
     _speed,
     contact_elements,
+    headline_metrics,
     road_base_inputs,
     static_forces,
     suspension_elements,
@@ -133,17 +134,7 @@ def ride_time_response(system, road: Road, speed_m_s: float, *, duration: float 
     ('time', '0.30', '9.0')
     """
     v = _speed(speed_m_s)
-    if duration is None:
-        duration = default_duration(road, system, v)
-    duration = float(duration)
-    if not math.isfinite(duration) or duration <= 0:
-        raise ParameterError(f"duration: must be positive, got {duration!r} s")
-    if fs <= 0 or not math.isfinite(fs):
-        raise ParameterError(f"fs: must be positive, got {fs!r} Hz")
-    n_t = int(round(duration * fs)) + 1
-    if n_t > 5_000_000:
-        raise ParameterError(f"duration × fs = {n_t} samples is too many; shorten the duration or lower fs")
-    t = np.arange(n_t) / fs
+    duration, t = _time_grid(road, system, v, duration, fs)
     _check_road_extent(road, system, v, duration)
     wavelength = getattr(road, "wavelength", None)
     if wavelength and v / wavelength > fs / 2:  # sampled below Nyquist: the road is aliased (issue #15)
@@ -168,18 +159,23 @@ def ride_time_response(system, road: Road, speed_m_s: float, *, duration: float 
         suspension[n] = {"travel_rms_m": float(weighted_rms(delta)), "travel_peak_m": float(np.max(np.abs(delta)))}
         series.setdefault("travel", {})[n] = delta
     tyres, any_lift = _tyre_channels(system, tyre_names, out, t, gravity, series)
-    c0 = comfort[cdofs[0]]
-    return RideMetrics(
-        method="time", speed=v, duration=duration, road=road.to_dict(), comfort_dof=cdofs[0],
-        weighted_rms_acceleration=c0["weighted_rms_acceleration_m_s2"], vdv=c0["vdv_m_s1_75"],
-        crest_factor=c0["crest_factor"], mtvv=c0["mtvv_m_s2"],
-        suspension_travel_rms=max((s["travel_rms_m"] for s in suspension.values()), default=math.nan),
-        suspension_travel_peak=max((s["travel_peak_m"] for s in suspension.values()), default=math.nan),
-        dynamic_tyre_load_ratio_rms=max((s["dynamic_load_ratio_rms"] for s in tyres.values()), default=math.nan),
-        wheel_lift_off=any_lift, lift_off_fraction=max((s["lift_off_fraction"] for s in tyres.values()), default=0.0),
-        comfort=comfort, suspension=suspension, tyres=tyres, rotations=rotations, model=system.name,
-        series=series if keep_series else {},
-    )
+    return headline_metrics("time", v, duration, road.to_dict(), cdofs[0], (comfort, suspension, tyres, rotations),
+                            system.name, series if keep_series else {}, any_lift)
+
+
+def _time_grid(road, system, v, duration, fs):
+    """(duration, t): the checked duration (default :func:`default_duration`) and its samples at ``fs``."""
+    if duration is None:
+        duration = default_duration(road, system, v)
+    duration = float(duration)
+    if not math.isfinite(duration) or duration <= 0:
+        raise ParameterError(f"duration: must be positive, got {duration!r} s")
+    if fs <= 0 or not math.isfinite(fs):
+        raise ParameterError(f"fs: must be positive, got {fs!r} Hz")
+    n_t = int(round(duration * fs)) + 1
+    if n_t > 5_000_000:
+        raise ParameterError(f"duration × fs = {n_t} samples is too many; shorten the duration or lower fs")
+    return duration, np.arange(n_t) / fs
 
 
 def _drive(system, road, v, t, fs, base, outputs):

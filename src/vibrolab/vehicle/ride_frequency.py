@@ -12,7 +12,8 @@ from .._deprecation import renamed_arguments
 from .._docs import fill_doc
 from .comfort import weighting_magnitude
 from .layout import body_rotations, comfort_dofs, wheel_inputs
-from .ride_metrics import GRAVITY, RIDE_DOCS, RideMetrics, _speed, contact_elements, static_forces, suspension_elements
+from .ride_metrics import (GRAVITY, RIDE_DOCS, RideMetrics, _speed, contact_elements, headline_metrics, static_forces,
+                           suspension_elements)
 from .road import N_MAX, N_MIN, iso8608_psd, track_coherence
 
 
@@ -154,6 +155,18 @@ def ride_random(system, speed_m_s: float, *, road_class="C", convention="geometr
     Hq = base_receptance(system, f, list(system.bases))
     H = output_frf(system, f, outputs, list(system.bases), receptance=Hq)
     res = random_response(system, f, S, outputs=outputs, frf=H)
+    channels, wk2 = _random_channels(system, res, f, (cdofs, rots, sus, tyr), duration, gravity)
+    road = _road_info(road_class, convention, reference_psd, waviness, n_min, n_max)
+    series = {"frequency_hz": f, "psd": {o: res.psd[i] for i, o in enumerate(res.outputs)},
+              "weighting_wk": np.sqrt(wk2)} if keep_series else {}
+    return headline_metrics("frequency", v, float(duration), road, cdofs[0], channels,
+                            system.name, series, any(t["lift_off"] for t in channels[2].values()))
+
+
+def _random_channels(system, res, f, names, duration, gravity):
+    """((comfort, suspension, tyres, rotations), Wk²) of :func:`ride_random` from its random response
+    ``res`` on the grid ``f``: ``names`` = (comfort dofs, rotation dofs, suspension, tyres)."""
+    cdofs, rots, sus, tyr = names
     wk2 = weighting_magnitude("Wk", f) ** 2
     we2 = weighting_magnitude("We", f) ** 2
 
@@ -184,21 +197,12 @@ def ride_random(system, speed_m_s: float, *, road_class="C", convention="geometr
         p = 0.5 * math.erfc(1.0 / (math.sqrt(2.0) * ratio)) if ratio > 0 else 0.0
         tyres[n] = {"static_load_n": abs(static[n]), "lift_off_dynamic_force_n": -static[n], "dynamic_load_rms_n": sig, "dynamic_load_ratio_rms": ratio,
                     "lift_off": bool(ratio >= 1.0 / 3.0), "lift_off_fraction": p}
-    road = {"type": "iso8608", "name": f"ISO 8608 class {str(road_class).upper() if reference_psd is None else 'custom'}",
+    return (comfort, suspension, tyres, rotations), wk2
+
+
+def _road_info(road_class, convention, reference_psd, waviness, n_min, n_max) -> dict:
+    """The ``road`` entry of a frequency-domain :class:`RideMetrics`."""
+    return {"type": "iso8608", "name": f"ISO 8608 class {str(road_class).upper() if reference_psd is None else 'custom'}",
             "road_class": str(road_class).upper() if reference_psd is None else "custom", "convention": convention,
             "reference_psd_m3": float(reference_psd) if reference_psd is not None else float(iso8608_psd([0.1], road_class, convention=convention)[0]),
             "waviness": waviness, "n_min_cycles_m": n_min, "n_max_cycles_m": n_max}
-    c0 = comfort[cdofs[0]]
-    series = {"frequency_hz": f, "psd": {o: res.psd[i] for i, o in enumerate(res.outputs)},
-              "weighting_wk": np.sqrt(wk2)} if keep_series else {}
-    lift_frac = max((t["lift_off_fraction"] for t in tyres.values()), default=0.0)
-    return RideMetrics(
-        method="frequency", speed=v, duration=float(duration), road=road, comfort_dof=cdofs[0],
-        weighted_rms_acceleration=c0["weighted_rms_acceleration_m_s2"], vdv=c0["vdv_m_s1_75"],
-        crest_factor=None, mtvv=None,
-        suspension_travel_rms=max((s["travel_rms_m"] for s in suspension.values()), default=math.nan),
-        suspension_travel_peak=max((s["travel_peak_m"] for s in suspension.values()), default=math.nan),
-        dynamic_tyre_load_ratio_rms=max((t["dynamic_load_ratio_rms"] for t in tyres.values()), default=math.nan),
-        wheel_lift_off=any(t["lift_off"] for t in tyres.values()), lift_off_fraction=lift_frac,
-        comfort=comfort, suspension=suspension, tyres=tyres, rotations=rotations, model=system.name, series=series,
-    )

@@ -5,6 +5,7 @@ re-exports these) runs the analyses.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -247,3 +248,20 @@ class RideMetrics:
         from ..plotting.ride import plot_ride
 
         return plot_ride(self, ax=ax, **style)
+
+
+def headline_metrics(method, speed, duration, road, comfort_dof, channels, model, series, wheel_lift_off) -> RideMetrics:
+    """A :class:`RideMetrics` from its per-channel tables ``channels`` = (comfort, suspension, tyres,
+    rotations): the headline values are the comfort dof's, the largest travel and tyre-load ratio."""
+    comfort, suspension, tyres, rotations = channels
+    c0 = comfort[comfort_dof]
+    return RideMetrics(
+        method=method, speed=speed, duration=duration, road=road, comfort_dof=comfort_dof,
+        weighted_rms_acceleration=c0["weighted_rms_acceleration_m_s2"], vdv=c0["vdv_m_s1_75"],
+        crest_factor=c0["crest_factor"], mtvv=c0["mtvv_m_s2"],
+        suspension_travel_rms=max((s["travel_rms_m"] for s in suspension.values()), default=math.nan),
+        suspension_travel_peak=max((s["travel_peak_m"] for s in suspension.values()), default=math.nan),
+        dynamic_tyre_load_ratio_rms=max((s["dynamic_load_ratio_rms"] for s in tyres.values()), default=math.nan),
+        wheel_lift_off=wheel_lift_off, lift_off_fraction=max((s["lift_off_fraction"] for s in tyres.values()), default=0.0),
+        comfort=comfort, suspension=suspension, tyres=tyres, rotations=rotations, model=model, series=series,
+    )
