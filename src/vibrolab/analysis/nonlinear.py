@@ -123,17 +123,35 @@ def simulate_nonlinear(system, time, *, nonlinear_elements=(), forces=None, base
     >>> round(float(abs(r.velocity[0]).max()), 5), round(0.48 ** 0.5, 5)
     (0.69282, 0.69282)
     """
-    from ._inputs import _check_initial, check_time
-    from .time import simulate
-    from .time_response import TimeResponse
+    elements = _checked_elements(nonlinear_elements)
+    args = (system, time, forces, base, initial_displacement, initial_velocity, outputs, hold)
+    if not elements:
+        return _linear(*args)
+    return _solve(*args, elements, rtol, atol, max_steps, max_step)
 
+
+def _checked_elements(nonlinear_elements) -> list:
     elements = list(nonlinear_elements or ())
     for e in elements:
         if not isinstance(e, NonlinearElement):
             raise ModelError(f"nonlinear_elements: expected CubicSpring, Gap, ... objects, got {type(e).__name__}")
-    if not elements:
-        return simulate(system, time, forces=forces, base=base, initial_displacement=initial_displacement,
-                        initial_velocity=initial_velocity, outputs=outputs, hold=hold)
+    return elements
+
+
+def _linear(system, time, forces, base, initial_displacement, initial_velocity, outputs, hold):
+    """No nonlinear element: the exact linear solver."""
+    from .time import simulate
+
+    return simulate(system, time, forces=forces, base=base, initial_displacement=initial_displacement,
+                    initial_velocity=initial_velocity, outputs=outputs, hold=hold)
+
+
+def _solve(system, time, forces, base, initial_displacement, initial_velocity, outputs, hold, elements, rtol, atol,
+           max_steps, max_step):
+    """:func:`simulate_nonlinear` with at least one nonlinear element."""
+    from ._inputs import _check_initial, check_time
+    from .time_response import TimeResponse
+
     if hold != "linear":
         raise SignalError("simulate_nonlinear: sampled inputs are held piecewise-linear (hold='linear')")
     _check_tolerances(rtol, atol)

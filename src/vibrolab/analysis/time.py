@@ -502,31 +502,44 @@ def simulate(system, time, *, forces=None, base=None, initial_displacement=None,
     if method not in METHODS:
         raise SignalError(f"method: must be one of {METHODS}, got {method!r}")
     if nonlinear_elements:
-        # each nonlinear element names its solver, so this module never imports analysis.nonlinear
-        # (which builds on this one): no import circle
-        solver = getattr(type(list(nonlinear_elements)[0]), "solver", None)
-        if solver is None:
-            raise ModelError(f"nonlinear_elements: expected CubicSpring, Gap, ... objects, "
-                             f"got {type(list(nonlinear_elements)[0]).__name__}")
-        return solver(system, time, nonlinear_elements=nonlinear_elements, forces=forces, base=base,
-                      initial_displacement=initial_displacement, initial_velocity=initial_velocity,
-                      outputs=outputs, **options)
+        return _nonlinear(system, time, nonlinear_elements, forces, base, initial_displacement, initial_velocity,
+                          outputs, options)
     if method == "nonlinear":  # and no elements: the linear model, exactly (as simulate_nonlinear does)
         method, options = "exact", {k: v for k, v in options.items() if k not in NONLINEAR_OPTIONS}
     if options:
         raise SignalError(f"simulate: unknown options {sorted(options)} for method {method!r}")
+    return _linear(system, time, method, forces, base, initial_displacement, initial_velocity, outputs, hold,
+                   progress, dofs)
+
+
+def _nonlinear(system, time, nonlinear_elements, forces, base, initial_displacement, initial_velocity, outputs,
+               options):
+    """:func:`simulate` with nonlinear elements: handed to the elements' solver."""
+    # each nonlinear element names its solver, so this module never imports analysis.nonlinear
+    # (which builds on this one): no import circle
+    solver = getattr(type(list(nonlinear_elements)[0]), "solver", None)
+    if solver is None:
+        raise ModelError(f"nonlinear_elements: expected CubicSpring, Gap, ... objects, "
+                         f"got {type(list(nonlinear_elements)[0]).__name__}")
+    return solver(system, time, nonlinear_elements=nonlinear_elements, forces=forces, base=base,
+                  initial_displacement=initial_displacement, initial_velocity=initial_velocity,
+                  outputs=outputs, **options)
+
+
+def _linear(system, time, method, forces, base, initial_displacement, initial_velocity, outputs, hold, progress,
+            dofs):
+    """:func:`simulate` of the linear model by ``method`` (warnings point at the caller of simulate)."""
     t, dt = check_time(time)
     if method == "reference":
         r = reference_response(system, t, forces=forces, base=base, initial_displacement=initial_displacement,
                                initial_velocity=initial_velocity, hold=hold, outputs=outputs)
         M, K = _dense(system, "mass_matrix"), _dense(system, "stiffness_matrix")
-        _warn_coarse(_undamped_modes(M, K)[0], dt, stacklevel=3)
+        _warn_coarse(_undamped_modes(M, K)[0], dt, stacklevel=4)
         return r
     path = {"exact": "auto", "modal": "modal", "state-space": "state-space"}[method]
     solver = LinearSolver(system, dt, hold=hold, outputs=outputs, path=path, warn=False)
-    _warn_coarse(solver.natural_frequencies**2, dt, stacklevel=3)
+    _warn_coarse(solver.natural_frequencies**2, dt, stacklevel=4)
     return solver._run(t, forces, base, initial_displacement, initial_velocity, progress=progress, dofs=dofs)
-
 
 __all__ = ["simulate", "LinearSolver", "TimeResponse", "reference_response"]
 _ = _inputs  # re-exported helpers live there
