@@ -252,6 +252,26 @@ def iso8608_road(road_class="C", *, length: float = 1000.0, spacing: float = 0.0
     >>> road.heights.shape, round(float(road.heights.std()), 6), round((256e-6 * 0.01 * 99.9) ** 0.5, 6)
     ((1, 4000), 0.015992, 0.015992)
     """
+    n_x = _grid_size(length, spacing, n_min, n_max, seed)
+    length = n_x * spacing
+    g0 = float(reference_psd) if reference_psd is not None else iso8608_class_value(road_class, convention)
+    n, amp, lo, hi, band = _line_amplitudes(n_x, length, g0, float(waviness), n_min, n_max)
+    track_y = _track_positions(track_y, track_width)
+    coeffs = _track_coefficients(np.random.default_rng(seed), amp, n, track_y)
+    # h_j = Σ_k A_k cos(2π k j / N + φ_k) = irfft(X) with X_k = (N/2)·A_k e^{iφ_k}.
+    heights = np.array([np.fft.irfft(0.5 * n_x * c, n=n_x) for c in coeffs])
+    x = np.arange(n_x) * spacing
+    key = str(road_class).upper() if reference_psd is None else "custom"
+    info = {"road_class": key, "convention": convention if reference_psd is None else "custom",
+            # the lowest harmonic is 1/length: the band actually synthesised starts there
+            "reference_psd_m3": g0, "waviness": float(waviness), "n_min_cycles_m": float(lo[band].min()),
+            "n_max_cycles_m": float(hi[band].max()), "seed": seed,
+            "track_width_m": abs(track_y[0] - track_y[1]) if len(track_y) == 2 else None}
+    return ProfileRoad(x, heights, track_y, periodic=True, name=f"ISO 8608 class {key}", psd_info=info)
+
+
+def _grid_size(length, spacing, n_min, n_max, seed) -> int:
+    """The number of samples of :func:`iso8608_road`, after checking its grid, band and seed."""
     _positive(length, "road length", "m")
     _positive(spacing, "road spacing", "m")
     if not 0 < n_min < n_max:
@@ -263,27 +283,38 @@ def iso8608_road(road_class="C", *, length: float = 1000.0, spacing: float = 0.0
     if n_x > MAX_SAMPLES:
         raise ParameterError(f"road length: {length:g} m at {spacing:g} m spacing is {n_x:.3g} samples "
                              f"(limit {MAX_SAMPLES:.0e}); shorten the road (or the duration) or coarsen the spacing")
-    length = n_x * spacing
     if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
         raise ParameterError(f"road seed: must be a non-negative integer, got {seed!r}")
-    rng = np.random.default_rng(seed)
+    return n_x
+
+
+def _line_amplitudes(n_x, length, g0, waviness, n_min, n_max):
+    """(n, A, lo, hi, band): the spatial frequencies k/length of the lines, their amplitudes and bins."""
     k = np.arange(n_x // 2 + 1)
     n = k / length
-    g0 = float(reference_psd) if reference_psd is not None else iso8608_class_value(road_class, convention)
     # Line k carries the PSD area of its bin [(k − ½)Δn, (k + ½)Δn] ∩ [n_min, n_max] (exact for
     # the power law, instead of Gd(n_k)·Δn, which overstates the steep low end by a few %):
     # A_k²/2 = ∫ Gd dn, so the profile variance equals ∫_{n_min}^{n_max} Gd(n) dn.
     dn = 1.0 / length
     lo = np.clip((k - 0.5) * dn, n_min, n_max)
     hi = np.clip((k + 0.5) * dn, n_min, n_max)
-    power = _power_law_area(lo, hi, g0, float(waviness))
+    power = _power_law_area(lo, hi, g0, waviness)
     band = (hi > lo) & (k > 0) & (2 * k < n_x)  # no DC, no Nyquist line (irfft halves it)
-    amp = np.where(band, np.sqrt(2.0 * power), 0.0)
+    return n, np.where(band, np.sqrt(2.0 * power), 0.0), lo, hi, band
+
+
+def _track_positions(track_y, track_width) -> tuple:
     if track_y is None:
         track_y = (0.0,) if track_width is None else (track_width / 2.0, -track_width / 2.0)
     track_y = tuple(float(v) for v in track_y)
     if len(track_y) not in (1, 2):
         raise ParameterError(f"road tracks: one or two tracks supported, got {len(track_y)}")
+    return track_y
+
+
+def _track_coefficients(rng, amp, n, track_y) -> list:
+    """Complex line coefficients of each track: random phases, the second track partly coherent
+    with the first (:func:`track_coherence`)."""
     phase_l = rng.uniform(0.0, 2.0 * math.pi, size=n.size)
     zl = np.exp(1j * phase_l)
     coeffs = [amp * zl]
@@ -292,16 +323,7 @@ def iso8608_road(road_class="C", *, length: float = 1000.0, spacing: float = 0.0
         rho = track_coherence(n, abs(track_y[0] - track_y[1]))
         zr = rho * zl + np.sqrt(np.clip(1.0 - rho ** 2, 0.0, None)) * np.exp(1j * phase_r)
         coeffs.append(amp * zr)
-    # h_j = Σ_k A_k cos(2π k j / N + φ_k) = irfft(X) with X_k = (N/2)·A_k e^{iφ_k}.
-    heights = np.array([np.fft.irfft(0.5 * n_x * c, n=n_x) for c in coeffs])
-    x = np.arange(n_x) * spacing
-    key = str(road_class).upper() if reference_psd is None else "custom"
-    info = {"road_class": key, "convention": convention if reference_psd is None else "custom",
-            # the lowest harmonic is 1/length: the band actually synthesised starts there
-            "reference_psd_m3": g0, "waviness": float(waviness), "n_min_cycles_m": float(lo[band].min()),
-            "n_max_cycles_m": float(hi[band].max()), "seed": seed,
-            "track_width_m": abs(track_y[0] - track_y[1]) if len(track_y) == 2 else None}
-    return ProfileRoad(x, heights, track_y, periodic=True, name=f"ISO 8608 class {key}", psd_info=info)
+    return coeffs
 
 
 def _power_law_area(a, b, g0, w):
