@@ -345,6 +345,27 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
     >>> sweep.best["parameters"]
     {'suspension.damping': 500.0}
     """
+    travel_limit, tyre_load_limit = _checked_options(objective, vary, method, travel_limit, tyre_load_limit)
+    names = list(vary)
+    values = [_varied_values(n, vary[n], convention) for n in names]
+    _check_speed_given(names, speed_m_s)
+    base = _load(model, dict(overrides or {}))
+    groups = _grid_groups(base, names, values, speed_m_s, road_class)
+    linear = all(_linear_update(base, ov) is not None for items in groups.values() for _, ov in items[:1])
+    batched = method == "batched" and linear
+    metrics = _sweep_metrics(model, overrides, base, groups, tuple(len(v) for v in values), batched, convention,
+                             (n_min, n_max, points))
+    best = _best_point(names, values, metrics, objective, travel_limit, tyre_load_limit)
+    road = {"type": "iso8608", "road_class": road_class if "road_class" not in names else "varied",
+            "convention": convention}
+    return SweepResult(tuple(names), tuple(values), metrics, best, objective,
+                       {"suspension_travel_rms_max_m": travel_limit, "dynamic_tyre_load_ratio_rms_max": tyre_load_limit},
+                       road, None if "speed" in names else _speed(speed_m_s), model=base.name,
+                       method="batched" if batched else "reference")
+
+
+def _checked_options(objective, vary, method, travel_limit, tyre_load_limit):
+    """The checked limits of :func:`ride_sweep`, after checking its objective, grid and method."""
     if objective not in METRICS:
         raise ParameterError(f"objective: must be one of {METRICS}, got {objective!r}")
     if not vary:
@@ -358,20 +379,23 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
         travel_limit = require_positive(travel_limit, "travel_limit", "m", where="ride sweep")
     if tyre_load_limit is not None:
         tyre_load_limit = require_positive(tyre_load_limit, "tyre_load_limit", where="ride sweep")
-    names = list(vary)
-    values = [_varied_values(n, vary[n], convention) for n in names]
+    return travel_limit, tyre_load_limit
+
+
+def _check_speed_given(names, speed_m_s) -> None:
     if "speed" not in names and speed_m_s is None:
         raise ParameterError("ride sweep: a speed is required (speed, or vary speed)")
     if "speed" in names and speed_m_s is not None:  # issue 14, defect 8: the fixed speed was ignored
         shown = f"{speed_m_s:g} m/s" if isinstance(speed_m_s, (int, float)) else repr(speed_m_s)
         raise ParameterError(f"ride sweep: speed is both varied and fixed (speed = {shown}); give one")
-    base = _load(model, dict(overrides or {}))
-    shape = tuple(len(v) for v in values)
+
+
+def _sweep_metrics(model, overrides, base, groups, shape, batched, convention, band) -> dict:
+    """Every metric on the grid: batched (one factorisation per speed/class) or one ride_random a point."""
+    n_min, n_max, points = band
     metrics = {m: np.full(shape, np.nan) for m in METRICS}
-    groups = _grid_groups(base, names, values, speed_m_s, road_class)
-    linear = all(_linear_update(base, ov) is not None for items in groups.values() for _, ov in items[:1])
     for (sp, rc), items in groups.items():
-        if method == "batched" and linear:
+        if batched:
             f = np.geomspace(sp * n_min, sp * n_max, points)
             S = road_input_psd(base, f, sp, road_class=rc, convention=convention)
             res = _batched_metrics(base, [ov for _, ov in items], f, S)
@@ -384,13 +408,7 @@ def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention:
                 r = ride_random(sysp, sp, road_class=rc, convention=convention, n_min=n_min, n_max=n_max, keep_series=False)
                 for m in METRICS:
                     metrics[m][idx] = getattr(r, m)
-    best = _best_point(names, values, metrics, objective, travel_limit, tyre_load_limit)
-    road = {"type": "iso8608", "road_class": road_class if "road_class" not in names else "varied",
-            "convention": convention}
-    return SweepResult(tuple(names), tuple(values), metrics, best, objective,
-                       {"suspension_travel_rms_max_m": travel_limit, "dynamic_tyre_load_ratio_rms_max": tyre_load_limit},
-                       road, None if "speed" in names else _speed(speed_m_s), model=base.name,
-                       method="batched" if (method == "batched" and linear) else "reference")
+    return metrics
 
 
 @renamed_arguments(speed="speed_m_s")
