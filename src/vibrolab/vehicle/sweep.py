@@ -284,8 +284,7 @@ def _best_point(names, values, metrics, objective, travel_limit, tyre_load_limit
 def ride_sweep(model, vary: dict, *, speed_m_s=None, road_class="C", convention: str = "geometric_mean",
                overrides: dict | None = None, objective: str = "weighted_rms_acceleration",
                travel_limit: float | None = None, tyre_load_limit: float | None = None,
-               n_min: float = N_MIN, n_max: float = N_MAX, points: int = 1500,
-               method: str = "batched") -> SweepResult:
+               n_min: float = N_MIN, n_max: float = N_MAX, points: int = 1500, method: str = "batched") -> SweepResult:
     """Ride metrics on a grid of parameter values, and the best point under constraints.
 
     Parameters
