@@ -12,6 +12,16 @@ from ..exceptions import ParameterError
 from ..validation import require_int
 
 
+class _Counted:
+    """A part with a whole count (a gear's teeth, a fan's blades), named by ``_count`` and checked >= 1."""
+
+    _count = _kind = ""
+
+    def __post_init__(self):
+        value = require_int(getattr(self, self._count), self._count, minimum=1, where=f"{self._kind} '{self.name}'")
+        object.__setattr__(self, self._count, value)
+
+
 @dataclass(frozen=True)
 class Bearing:
     """Rolling-element bearing geometry (SI: metres, radians).
@@ -85,7 +95,7 @@ class Shaft:
 
 
 @dataclass(frozen=True)
-class Gear:
+class Gear(_Counted):
     """A gear of ``teeth`` teeth on ``shaft``; ``meshes_with`` names the mating gear."""
 
     name: str
@@ -93,8 +103,7 @@ class Gear:
     shaft: str | None = None
     meshes_with: str | None = None
 
-    def __post_init__(self):
-        object.__setattr__(self, "teeth", require_int(self.teeth, "teeth", minimum=1, where=f"gear '{self.name}'"))
+    _count, _kind = "teeth", "gear"
 
 
 @dataclass(frozen=True)
@@ -119,15 +128,14 @@ class Belt:
 
 
 @dataclass(frozen=True)
-class Fan:
+class Fan(_Counted):
     """A fan or impeller of ``blades`` blades on ``shaft``."""
 
     name: str
     blades: int
     shaft: str | None = None
 
-    def __post_init__(self):
-        object.__setattr__(self, "blades", require_int(self.blades, "blades", minimum=1, where=f"fan '{self.name}'"))
+    _count, _kind = "blades", "fan"
 
 
 @dataclass(frozen=True)
