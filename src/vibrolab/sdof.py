@@ -188,8 +188,8 @@ class SDOF:
         return hash((self._m, self._k, self._c))
 
     # -- parameters ---------------------------------------------------------------------
-    given = stored("_given", "What the constructor was given: ('stiffness'|'static_deflection', "
-                             "'damping'|'damping_ratio'|None).")
+    given = stored("_given", "What the constructor was given: (``'stiffness'`` or ``'static_deflection'``, "
+                             "``'damping'``, ``'damping_ratio'`` or None).")
     mass = stored("_m", "m (kg).")
     stiffness = stored("_k", "k (N/m).")
     gravity = stored("_g", "g (m/s²) used for the static deflection.")
