@@ -8,6 +8,19 @@ not fail while a changed result does. The page may show less than the command pr
 rows or lines the command adds (in order), and JSON keys it adds, are allowed; a shown line or
 key that changed or went missing fails.
 
+A line ``...`` of a shown output stands for lines left out; ``$ vibrolab ... | head -N`` keeps
+the first N lines. Every command runs in a fresh temporary folder holding a link to the repo's
+``examples/`` and an empty ``docs/img/``, so files it writes never land in the repo.
+
+HTML comments on the lines just above a fence steer it (several may be given):
+
+- ``<!-- exit: 2 -->``: the commands of the block exit with status 2 (an error shown on
+  purpose); ``<!-- exit: 2 2 0 -->`` gives one status per command.
+- ``<!-- files: NAME -->``: the folder is first filled by ``doc_fixtures.NAME(folder)`` (the
+  files the page talks about, e.g. broken model files).
+- ``<!-- needs: shared-data -->``: skipped when ``../shared/data`` (the real recordings) is absent.
+- ``<!-- long -->``: runs only with ``VIBROLAB_LONG_TESTS=1`` (a block that takes > 5 s).
+
 Regenerate the console outputs of a page after a deliberate change:
 
     python tests/docs/doc_examples.py --update docs/course.md
@@ -22,12 +35,16 @@ import re
 import shlex
 import subprocess
 import sys
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 NUMBER = re.compile(r"[-+−]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
 FENCE = re.compile(r"^```(\w+)[^\n]*\n(.*?)^```", re.S | re.M)
+MARKER = re.compile(r"^\s*<!--\s*([\w-]+)\s*:?\s*(.*?)\s*-->\s*$")
+SHARED_DATA = ROOT.parent / "shared" / "data"
+HEAD = re.compile(r"\|\s*head\s+-n?\s*(\d+)\s*$")
 
 
 @dataclass(frozen=True)
@@ -37,6 +54,8 @@ class Example:
     kind: str  # "console" or "python"
     source: str  # the command, or the doctest text
     expected: str
+    markers: dict = field(default_factory=dict, compare=False)
+    index: int = 0  # the command's place in its console block
 
     @property
     def id(self) -> str:
@@ -76,7 +95,8 @@ def _json_subset(got, want) -> bool:
 def _ordered_lines(got: str, want: str) -> bool:
     """Every non-blank line of *want* matches a line of *got*, in order (rows may be added)."""
     lines = iter([line for line in got.splitlines() if line.strip()])
-    return all(any(_same_tokens(g, w) for g in lines) for w in want.splitlines() if w.strip())
+    return all(any(_same_tokens(g, w) for g in lines) for w in want.splitlines()
+               if w.strip() and w.strip() != "...")
 
 
 def outputs_match(got: str, want: str) -> bool:
@@ -88,7 +108,7 @@ def outputs_match(got: str, want: str) -> bool:
         try:
             return _json_subset(json.loads(got), json.loads(want))
         except ValueError:
-            return False
+            pass  # a cut JSON text (`| head -N`): compared line by line
     return _ordered_lines(got, want)
 
 
@@ -102,33 +122,125 @@ def _same_tokens(got: str, want: str) -> bool:
     return True
 
 
+def _markers(text: str, start: int) -> dict:
+    """The ``<!-- key: value -->`` comments on the lines just above the fence at *start*."""
+    found = {}
+    for line in reversed(text[:start].splitlines()):
+        m = MARKER.match(line)
+        if m:
+            found[m.group(1)] = m.group(2)
+        elif line.strip():
+            break
+    return found
+
+
 def collect(path: Path) -> list[Example]:
     text = path.read_text(encoding="utf-8")
     found = []
     for m in FENCE.finditer(text):
         kind, body = m.group(1), m.group(2)
         line = text.count("\n", 0, m.start()) + 1
+        markers = _markers(text, m.start())
         if kind == "console":
             chunks = re.split(r"^\$ ", body, flags=re.M)
-            offset = line + 1
+            offset, index = line + 1, 0
             for chunk in chunks[1:]:
                 command, _, output = chunk.partition("\n")
                 if command.startswith("vibrolab"):
-                    found.append(Example(path, offset, "console", command, output))
+                    found.append(Example(path, offset, "console", command, output, markers, index))
+                    index += 1
                 offset += chunk.count("\n")
         elif kind == "python" and ">>>" in body:
-            found.append(Example(path, line, "python", body, ""))
+            found.append(Example(path, line, "python", body, "", markers))
     return found
 
 
-def run_console(command: str) -> tuple[int, str]:
-    argv = shlex.split(command)
+def expected_status(example: Example) -> int:
+    """The exit status the page shows for a command: 0 unless an ``exit`` marker says."""
+    codes = example.markers.get("exit", "0").split()
+    return int(codes[example.index] if len(codes) > 1 else codes[0])
+
+
+def skip_reason(example: Example) -> str | None:
+    """Why *example* cannot run here (None when it can)."""
+    if example.markers.get("needs") == "shared-data" and not SHARED_DATA.is_dir():
+        return f"needs the real recordings in {SHARED_DATA}"
+    if "long" in example.markers and os.environ.get("VIBROLAB_LONG_TESTS") != "1":
+        return "a long example (> 5 s): runs with VIBROLAB_LONG_TESTS=1"
+    return None
+
+
+def _work_folder(folder: Path, example: Example) -> None:
+    (folder / "examples").symlink_to(ROOT / "examples")
+    (folder / "docs" / "img").mkdir(parents=True)
+    if "files" in example.markers:
+        import doc_fixtures  # noqa: PLC0415 - beside this file
+
+        getattr(doc_fixtures, example.markers["files"].replace("-", "_"))(folder)
+
+
+def run_console(command: str, example: Example | None = None) -> tuple[int, str]:
+    """Run a ``vibrolab ...`` line of a page in a fresh temporary folder; (status, output).
+
+    It runs in this process (``vibrolab.cli.main.main``, stdout and stderr captured together):
+    a fresh interpreter per command would cost seconds of imports each. ``VIBROLAB_DOCS_SUBPROCESS=1``
+    runs each in its own interpreter instead."""
+    head = HEAD.search(command)
+    argv = shlex.split(command[:head.start()] if head else command, comments=True)[1:]
+    with tempfile.TemporaryDirectory(prefix="vibrolab-docs-") as tmp:
+        _work_folder(Path(tmp), example or Example(ROOT, 0, "console", command, ""))
+        if os.environ.get("VIBROLAB_DOCS_SUBPROCESS") == "1":
+            rc, output = _run_subprocess(argv, tmp)
+        else:
+            rc, output = _run_in_process(argv, tmp)
+    if head:
+        output = "".join(output.splitlines(keepends=True)[:int(head.group(1))])
+    return rc, output
+
+
+def _run_subprocess(argv: list[str], cwd: str) -> tuple[int, str]:
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg",
                COLUMNS="100")
     code = "import sys; from vibrolab.cli.main import main; sys.exit(main(sys.argv[1:]))"
-    proc = subprocess.run([sys.executable, "-c", code, *argv[1:]], cwd=ROOT, env=env, capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run([sys.executable, "-c", code, *argv], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
     return proc.returncode, proc.stdout + proc.stderr
+
+
+def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str]:
+    import contextlib  # noqa: PLC0415
+    import io  # noqa: PLC0415
+    import warnings  # noqa: PLC0415
+
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg")
+    from vibrolab.cli.main import main  # noqa: PLC0415
+
+    raw = io.BytesIO()  # a UTF-8 stream, as a terminal: sympy prints its Unicode forms only then
+    buffer = io.TextIOWrapper(raw, encoding="utf-8", write_through=True)
+    here, columns = os.getcwd(), os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "100"
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(buffer), \
+                warnings.catch_warnings():
+            warnings.resetwarnings()  # as a fresh interpreter: no "already shown" warnings
+            try:
+                rc = main(argv)
+            except SystemExit as stop:
+                rc = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
+    finally:
+        os.chdir(here)
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = columns
+        import matplotlib.pyplot as plt  # noqa: PLC0415
+
+        plt.close("all")
+    buffer.flush()
+    return int(rc or 0), raw.getvalue().decode("utf-8")
 
 
 class _Checker(doctest.OutputChecker):
@@ -166,12 +278,14 @@ def update(path: Path) -> int:
     def fix_block(m):
         if m.group(1) != "console":
             return m.group(0)
+        markers = _markers(text, m.start())
         parts = re.split(r"^\$ ", m.group(2), flags=re.M)
-        new = [parts[0]]
+        new, index = [parts[0]], 0
         for chunk in parts[1:]:
             command, _, output = chunk.partition("\n")
             if command.startswith("vibrolab"):
-                output = run_console(command)[1]
+                output = run_console(command, Example(path, 0, "console", command, "", markers, index))[1]
+                index += 1
                 output = output if output.endswith("\n") else output + "\n"
             new.append(command + "\n" + output)
         header = m.group(0).split("\n", 1)[0]

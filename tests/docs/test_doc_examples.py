@@ -1,19 +1,19 @@
-"""The examples of the docs run: every ``>>>`` block of every ``docs/*.md`` page, and every
-``$ vibrolab ...`` command of docs/course.md (the other guides' console blocks show sessions
-that write files or fail on purpose; they are illustrations, not checks)."""
+"""The examples of the docs run: every ``>>>`` block and every ``$ vibrolab ...`` command of
+every ``docs/*.md`` page (commands in a temporary folder; an error shown on purpose has its exit
+status checked; see doc_examples for the markers)."""
 
 import pytest
 
-from doc_examples import ROOT, collect, outputs_match, run_console, run_python
+from doc_examples import ROOT, collect, expected_status, outputs_match, run_console, run_python, skip_reason
 
-CONSOLE_DOCS = [ROOT / "docs" / "course.md"]
 PAGES = sorted((ROOT / "docs").glob("*.md"))
-EXAMPLES = ([ex for path in CONSOLE_DOCS if path.exists() for ex in collect(path) if ex.kind == "console"]
-            + [ex for path in PAGES for ex in collect(path) if ex.kind == "python"])
+EXAMPLES = [ex for path in PAGES for ex in collect(path)]
 
 
 def test_examples_were_found():
-    assert len([e for e in EXAMPLES if e.kind == "console"]) >= 10
+    console_pages = {e.path.name for e in EXAMPLES if e.kind == "console"}
+    assert {"course.md", "eom.md", "model_files.md", "modes_frf.md", "rotor.md"} <= console_pages, console_pages
+    assert len([e for e in EXAMPLES if e.kind == "console"]) >= 50
     python_pages = {e.path.name for e in EXAMPLES if e.kind == "python"}
     assert {"course.md", "theory.md", "ride.md", "sdof.md", "modes_frf.md", "eom.md", "time_response.md"} <= python_pages, python_pages
     print(f"\n{len(EXAMPLES)} docs examples: {sum(e.kind == 'console' for e in EXAMPLES)} commands, "
@@ -22,18 +22,40 @@ def test_examples_were_found():
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[e.id for e in EXAMPLES])
 def test_doc_example(example):
+    reason = skip_reason(example)
+    if reason:
+        pytest.skip(reason)
     if example.kind == "console":
-        rc, got = run_console(example.source)
-        assert rc == 0, f"{example.id}: `{example.source}` exited {rc}:\n{got}"
+        rc, got = run_console(example.source, example)
+        want_rc = expected_status(example)
+        assert rc == want_rc, f"{example.id}: `{example.source}` exited {rc}, the page shows {want_rc}:\n{got}"
         assert outputs_match(got, example.expected), (
             f"{example.id}: `{example.source}` printed\n{got}\nthe page says\n{example.expected}\n"
-            "(after a deliberate change: python tests/docs/doc_examples.py --update docs/course.md)")
+            f"(after a deliberate change: python tests/docs/doc_examples.py --update docs/{example.path.name})")
     else:
         failures = run_python(example)
         assert not failures, f"{example.id}:\n" + "\n".join(failures)
 
 
+def test_markers_steer_a_block(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("text\n\n<!-- needs: shared-data -->\n<!-- exit: 2 0 -->\n```console\n"
+                    "$ vibrolab models show nothing.toml\nerror: x\n$ vibrolab models list\n```\n\n"
+                    "```console\n$ vibrolab models list | head -3\n```\n")
+    first, second, third = collect(page)
+    assert first.markers == {"needs": "shared-data", "exit": "2 0"} and third.markers == {}
+    assert [expected_status(e) for e in (first, second, third)] == [2, 0, 0]
+    rc, out = run_console(third.source, third)
+    assert rc == 0 and len(out.splitlines()) == 3 and out.startswith("name")
+    rc, out = run_console(first.source, first)   # run in a temporary folder: the file is not there
+    assert rc == 2 and out.startswith("error: nothing.toml")
+
+
 @pytest.mark.parametrize("got, want, same", [
+    ("a\nb\nc\nd", "a\n...\nd", True),                         # "..." stands for left-out lines
+    ("a\nb", "a\n...\nc", False),
+    ('{\n  "a": 1,\n  "b": [', '{\n  "a": 1,', True),             # a JSON text cut by `| head`
+    ('{\n  "a": 2,\n  "b": [', '{\n  "a": 1,', False),
     ("X = 85.513 mm", "X = 85.513 mm", True),
     ("X = 85.514 mm", "X = 85.513 mm", True),     # within the relative 1e-3
     ("X = 85.713 mm", "X = 85.513 mm", False),    # a changed result
