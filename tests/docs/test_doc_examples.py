@@ -15,7 +15,12 @@ def test_examples_were_found():
     assert {"course.md", "eom.md", "model_files.md", "modes_frf.md", "rotor.md"} <= console_pages, console_pages
     assert len([e for e in EXAMPLES if e.kind == "console"]) >= 50
     python_pages = {e.path.name for e in EXAMPLES if e.kind == "python"}
-    assert {"course.md", "theory.md", "ride.md", "sdof.md", "modes_frf.md", "eom.md", "time_response.md"} <= python_pages, python_pages
+    assert {"course.md", "theory.md", "ride.md", "sdof.md", "modes_frf.md", "eom.md", "time_response.md", "app.md",
+            "applications.md", "continuous.md", "history.md", "model_files.md", "monitoring.md", "signals.md"
+            } <= python_pages, python_pages
+    sketches = [(e.id, e.kind) for path in PAGES for e in collect(path)
+                if e.kind == "python" and ">>>" not in e.source]
+    assert not sketches, sketches
     print(f"\n{len(EXAMPLES)} docs examples: {sum(e.kind == 'console' for e in EXAMPLES)} commands, "
           f"{sum(e.kind == 'python' for e in EXAMPLES)} python sessions on {len(python_pages)} pages")
 
@@ -49,6 +54,19 @@ def test_markers_steer_a_block(tmp_path):
     assert rc == 0 and len(out.splitlines()) == 3 and out.startswith("name")
     rc, out = run_console(first.source, first)   # run in a temporary folder: the file is not there
     assert rc == 2 and out.startswith("error: nothing.toml")
+
+
+def test_shared_data_and_long_markers_skip(monkeypatch, tmp_path):
+    import doc_examples
+
+    needs = doc_examples.Example(tmp_path, 1, "python", ">>> 1\n1\n", "", {"needs": "shared-data"})
+    long = doc_examples.Example(tmp_path, 1, "console", "vibrolab models list", "", {"long": ""})
+    monkeypatch.setattr(doc_examples, "SHARED_DATA", tmp_path / "absent")
+    monkeypatch.delenv("VIBROLAB_LONG_TESTS", raising=False)
+    assert "recordings" in skip_reason(needs) and "VIBROLAB_LONG_TESTS" in skip_reason(long)
+    monkeypatch.setattr(doc_examples, "SHARED_DATA", tmp_path)
+    monkeypatch.setenv("VIBROLAB_LONG_TESTS", "1")
+    assert skip_reason(needs) is None and skip_reason(long) is None
 
 
 @pytest.mark.parametrize("got, want, same", [
