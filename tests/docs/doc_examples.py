@@ -8,9 +8,10 @@ not fail while a changed result does. The page may show less than the command pr
 rows or lines the command adds (in order), and JSON keys it adds, are allowed; a shown line or
 key that changed or went missing fails.
 
-A line ``...`` of a shown output stands for lines left out; ``$ vibrolab ... | head -N`` keeps
+A line ``...``, ``…`` or ``[... text ...]`` of a shown output stands for lines left out; ``$ vibrolab ... | head -N`` keeps
 the first N lines. Every command runs in a fresh temporary folder holding a link to the repo's
-``examples/`` and an empty ``docs/img/``, so files it writes never land in the repo.
+``examples/`` and an empty ``docs/img/`` (and ``../shared`` as beside the repo), so files it
+writes never land in the repo. A line ending in ``\\`` continues on the next.
 
 HTML comments on the lines just above a fence steer it (several may be given):
 
@@ -18,7 +19,8 @@ HTML comments on the lines just above a fence steer it (several may be given):
   purpose); ``<!-- exit: 2 2 0 -->`` gives one status per command.
 - ``<!-- files: NAME -->``: the folder is first filled by ``doc_fixtures.NAME(folder)`` (the
   files the page talks about, e.g. broken model files).
-- ``<!-- needs: shared-data -->``: skipped when ``../shared/data`` (the real recordings) is absent.
+- ``<!-- needs: shared-data -->``: skipped when ``../shared/data`` (the real recordings) is absent
+  (implied where the example names ``../shared/data``).
 - ``<!-- long -->``: runs only with ``VIBROLAB_LONG_TESTS=1`` (a block that takes > 5 s).
 
 Regenerate the console outputs of a page after a deliberate change:
@@ -44,6 +46,7 @@ NUMBER = re.compile(r"[-+−]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
 FENCE = re.compile(r"^```(\w+)[^\n]*\n(.*?)^```", re.S | re.M)
 MARKER = re.compile(r"^\s*<!--\s*([\w-]+)\s*:?\s*(.*?)\s*-->\s*$")
 SHARED_DATA = ROOT.parent / "shared" / "data"
+ELIDED = re.compile(r"^\s*(\.\.\.|…|\[\.\.\..*\])\s*$")  # a line standing for lines left out
 HEAD = re.compile(r"\|\s*head\s+-n?\s*(\d+)\s*$")
 
 
@@ -96,7 +99,7 @@ def _ordered_lines(got: str, want: str) -> bool:
     """Every non-blank line of *want* matches a line of *got*, in order (rows may be added)."""
     lines = iter([line for line in got.splitlines() if line.strip()])
     return all(any(_same_tokens(g, w) for g in lines) for w in want.splitlines()
-               if w.strip() and w.strip() != "...")
+               if w.strip() and not ELIDED.match(w))
 
 
 def outputs_match(got: str, want: str) -> bool:
@@ -146,6 +149,9 @@ def collect(path: Path) -> list[Example]:
             offset, index = line + 1, 0
             for chunk in chunks[1:]:
                 command, _, output = chunk.partition("\n")
+                while command.endswith("\\") and output:   # a command continued on the next line
+                    more, _, output = output.partition("\n")
+                    command = command[:-1] + " " + more.strip()
                 if command.startswith("vibrolab"):
                     found.append(Example(path, offset, "console", command, output, markers, index))
                     index += 1
@@ -163,7 +169,8 @@ def expected_status(example: Example) -> int:
 
 def skip_reason(example: Example) -> str | None:
     """Why *example* cannot run here (None when it can)."""
-    if example.markers.get("needs") == "shared-data" and not SHARED_DATA.is_dir():
+    needs = example.markers.get("needs") == "shared-data" or "../shared/data" in example.source
+    if needs and not SHARED_DATA.is_dir():
         return f"needs the real recordings in {SHARED_DATA}"
     if "long" in example.markers and os.environ.get("VIBROLAB_LONG_TESTS") != "1":
         return "a long example (> 5 s): runs with VIBROLAB_LONG_TESTS=1"
@@ -186,28 +193,44 @@ def run_console(command: str, example: Example | None = None) -> tuple[int, str]
     a fresh interpreter per command would cost seconds of imports each. ``VIBROLAB_DOCS_SUBPROCESS=1``
     runs each in its own interpreter instead."""
     head = HEAD.search(command)
-    argv = shlex.split(command[:head.start()] if head else command, comments=True)[1:]
+    quiet = re.search(r">\s*/dev/null\s*(#.*)?$", command)  # stdout dropped: stderr shown
+    line = command[:head.start()] if head else command[:quiet.start()] if quiet else command
+    argv = shlex.split(line, comments=True)[1:]
     with tempfile.TemporaryDirectory(prefix="vibrolab-docs-") as tmp:
-        _work_folder(Path(tmp), example or Example(ROOT, 0, "console", command, ""))
+        work = Path(tmp) / "repo"   # beside it a link to ../shared, as the repo root has
+        work.mkdir()
+        if SHARED_DATA.parent.is_dir():
+            (Path(tmp) / "shared").symlink_to(SHARED_DATA.parent)
+        _work_folder(work, example or Example(ROOT, 0, "console", command, ""))
+        argv = [match for a in argv for match in (_glob(work, a) or [a])]   # as a shell expands *
         if os.environ.get("VIBROLAB_DOCS_SUBPROCESS") == "1":
-            rc, output = _run_subprocess(argv, tmp)
+            rc, out, err = _run_subprocess(argv, str(work))
         else:
-            rc, output = _run_in_process(argv, tmp)
+            rc, out, err = _run_in_process(argv, str(work))
+        output = err if quiet else out + err
     if head:
         output = "".join(output.splitlines(keepends=True)[:int(head.group(1))])
     return rc, output
 
 
-def _run_subprocess(argv: list[str], cwd: str) -> tuple[int, str]:
+def _glob(folder: Path, pattern: str) -> list[str]:
+    import glob  # noqa: PLC0415
+
+    if not any(c in pattern for c in "*?["):
+        return []
+    return sorted(os.path.relpath(p, folder) for p in glob.glob(str(folder / pattern)))
+
+
+def _run_subprocess(argv: list[str], cwd: str) -> tuple[int, str, str]:
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg",
                COLUMNS="100")
     code = "import sys; from vibrolab.cli.main import main; sys.exit(main(sys.argv[1:]))"
     proc = subprocess.run([sys.executable, "-c", code, *argv], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=300)
-    return proc.returncode, proc.stdout + proc.stderr
+    return proc.returncode, proc.stdout, proc.stderr
 
 
-def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str]:
+def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str, str]:
     import contextlib  # noqa: PLC0415
     import io  # noqa: PLC0415
     import warnings  # noqa: PLC0415
@@ -217,13 +240,14 @@ def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str]:
     matplotlib.use("Agg")
     from vibrolab.cli.main import main  # noqa: PLC0415
 
-    raw = io.BytesIO()  # a UTF-8 stream, as a terminal: sympy prints its Unicode forms only then
+    raw, raw_err = io.BytesIO(), io.BytesIO()  # UTF-8 streams, as a terminal: sympy prints Unicode only then
     buffer = io.TextIOWrapper(raw, encoding="utf-8", write_through=True)
+    errors = io.TextIOWrapper(raw_err, encoding="utf-8", write_through=True)
     here, columns = os.getcwd(), os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "100"
     os.chdir(cwd)
     try:
-        with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(buffer), \
+        with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(errors), \
                 warnings.catch_warnings():
             warnings.resetwarnings()  # as a fresh interpreter: no "already shown" warnings
             try:
@@ -239,8 +263,8 @@ def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str]:
         import matplotlib.pyplot as plt  # noqa: PLC0415
 
         plt.close("all")
-    buffer.flush()
-    return int(rc or 0), raw.getvalue().decode("utf-8")
+    buffer.flush(), errors.flush()
+    return int(rc or 0), raw.getvalue().decode("utf-8"), raw_err.getvalue().decode("utf-8")
 
 
 class _Checker(doctest.OutputChecker):

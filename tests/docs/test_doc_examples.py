@@ -61,12 +61,14 @@ def test_shared_data_and_long_markers_skip(monkeypatch, tmp_path):
 
     needs = doc_examples.Example(tmp_path, 1, "python", ">>> 1\n1\n", "", {"needs": "shared-data"})
     long = doc_examples.Example(tmp_path, 1, "console", "vibrolab models list", "", {"long": ""})
+    named = doc_examples.Example(tmp_path, 1, "console", "vibrolab spectrum ../shared/data/cwru/97.mat", "")
     monkeypatch.setattr(doc_examples, "SHARED_DATA", tmp_path / "absent")
     monkeypatch.delenv("VIBROLAB_LONG_TESTS", raising=False)
-    assert "recordings" in skip_reason(needs) and "VIBROLAB_LONG_TESTS" in skip_reason(long)
+    assert "recordings" in skip_reason(needs) and "recordings" in skip_reason(named)
+    assert "VIBROLAB_LONG_TESTS" in skip_reason(long)
     monkeypatch.setattr(doc_examples, "SHARED_DATA", tmp_path)
     monkeypatch.setenv("VIBROLAB_LONG_TESTS", "1")
-    assert skip_reason(needs) is None and skip_reason(long) is None
+    assert skip_reason(needs) is None and skip_reason(long) is None and skip_reason(named) is None
 
 
 @pytest.mark.parametrize("got, want, same", [
