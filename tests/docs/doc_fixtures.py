@@ -29,3 +29,16 @@ def model_errors(folder: Path) -> None:
     (folder / "sing.toml").write_text('schema_version = 1\n[matrices]\ndofs = ["a", "b"]\n'
                                       "mass = [[1.0, 1.0], [1.0, 1.0]]\n"
                                       "stiffness = [[2.0, -1.0], [-1.0, 1.0]]\n", encoding="utf-8")
+
+
+def short_105(folder: Path) -> None:
+    """docs/monitoring.md "Bad input": 0.3 s of CWRU record 105 (drive end), too short to diagnose."""
+    import numpy as np  # noqa: PLC0415
+
+    import vibrolab  # noqa: PLC0415
+
+    signal = vibrolab.read_signal(ROOT.parent / "shared" / "data" / "cwru" / "105.mat", channel="DE")
+    x = signal.channel(0)[:3600]
+    t = np.arange(x.size) / signal.fs
+    np.savetxt(folder / "short_105.csv", np.column_stack([t, x]), delimiter=",", header="time_s,acc_g",
+               comments="", fmt="%.9g")
