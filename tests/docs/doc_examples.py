@@ -207,7 +207,7 @@ def run_console(command: str, example: Example | None = None) -> tuple[int, str]
             rc, out, err = _run_subprocess(argv, str(work))
         else:
             rc, out, err = _run_in_process(argv, str(work))
-        output = err if quiet else out + err
+        output = err if quiet else out
     if head:
         output = "".join(output.splitlines(keepends=True)[:int(head.group(1))])
     return rc, output
@@ -227,10 +227,11 @@ def _run_subprocess(argv: list[str], cwd: str) -> tuple[int, str, str]:
     code = "import sys; from vibrolab.cli.main import main; sys.exit(main(sys.argv[1:]))"
     proc = subprocess.run([sys.executable, "-c", code, *argv], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=300)
-    return proc.returncode, proc.stdout, proc.stderr
+    return proc.returncode, proc.stdout + proc.stderr, proc.stderr
 
 
 def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str, str]:
+    """(status, stdout and stderr as a terminal shows them, stderr alone)."""
     import contextlib  # noqa: PLC0415
     import io  # noqa: PLC0415
     import warnings  # noqa: PLC0415
@@ -241,8 +242,17 @@ def _run_in_process(argv: list[str], cwd: str) -> tuple[int, str, str]:
     from vibrolab.cli.main import main  # noqa: PLC0415
 
     raw, raw_err = io.BytesIO(), io.BytesIO()  # UTF-8 streams, as a terminal: sympy prints Unicode only then
+
+    class Both(io.RawIOBase):  # stderr goes to the terminal (in order, with stdout) and is kept apart
+        def writable(self):
+            return True
+
+        def write(self, b):
+            raw.write(b)
+            return raw_err.write(b)
+
     buffer = io.TextIOWrapper(raw, encoding="utf-8", write_through=True)
-    errors = io.TextIOWrapper(raw_err, encoding="utf-8", write_through=True)
+    errors = io.TextIOWrapper(Both(), encoding="utf-8", write_through=True)
     here, columns = os.getcwd(), os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "100"
     os.chdir(cwd)
