@@ -21,6 +21,9 @@ HTML comments on the lines just above a fence steer it (several may be given):
   files the page talks about, e.g. broken model files).
 - ``<!-- needs: shared-data -->``: skipped when ``../shared/data`` (the real recordings) is absent
   (implied where the example names ``../shared/data``).
+- ``<!-- session: NAME -->``: the commands of every block of the page marked with NAME run in
+  order in one folder, as one test (later commands read what earlier ones wrote); in a session a
+  ``$ python ...`` line runs too.
 - ``<!-- long -->``: runs only with ``VIBROLAB_LONG_TESTS=1`` (a block that takes > 5 s).
 
 Regenerate the console outputs of a page after a deliberate change:
@@ -30,6 +33,7 @@ Regenerate the console outputs of a page after a deliberate change:
 
 from __future__ import annotations
 
+import contextlib
 import doctest
 import json
 import os
@@ -152,7 +156,7 @@ def collect(path: Path) -> list[Example]:
                 while command.endswith("\\") and output:   # a command continued on the next line
                     more, _, output = output.partition("\n")
                     command = command[:-1] + " " + more.strip()
-                if command.startswith("vibrolab"):
+                if command.startswith("vibrolab") or ("session" in markers and command.startswith("python ")):
                     found.append(Example(path, offset, "console", command, output, markers, index))
                     index += 1
                 offset += chunk.count("\n")
@@ -186,31 +190,45 @@ def _work_folder(folder: Path, example: Example) -> None:
         getattr(doc_fixtures, example.markers["files"].replace("-", "_"))(folder)
 
 
-def run_console(command: str, example: Example | None = None) -> tuple[int, str]:
-    """Run a ``vibrolab ...`` line of a page in a fresh temporary folder; (status, output).
+def run_console(command: str, example: Example | None = None, work: Path | None = None) -> tuple[int, str]:
+    """Run a ``vibrolab ...`` line of a page in a fresh temporary folder (or in *work*, a folder
+    from :func:`work_folder`); (status, output).
 
     It runs in this process (``vibrolab.cli.main.main``, stdout and stderr captured together):
     a fresh interpreter per command would cost seconds of imports each. ``VIBROLAB_DOCS_SUBPROCESS=1``
-    runs each in its own interpreter instead."""
+    runs each in its own interpreter instead. A ``python ...`` line (in a session) runs in its own."""
+    if work is None:
+        with work_folder(example or Example(ROOT, 0, "console", command, "")) as fresh:
+            return run_console(command, example, fresh)
     head = HEAD.search(command)
     quiet = re.search(r">\s*/dev/null\s*(#.*)?$", command)  # stdout dropped: stderr shown
     line = command[:head.start()] if head else command[:quiet.start()] if quiet else command
-    argv = shlex.split(line, comments=True)[1:]
+    argv = shlex.split(line, comments=True)
+    argv = [match for a in argv for match in (_glob(work, a) or [a])]   # as a shell expands *
+    if argv[0] == "python":
+        proc = subprocess.run([sys.executable, *argv[1:]], cwd=work, capture_output=True, text=True, timeout=300,
+                              env=dict(os.environ, PYTHONPATH=str(ROOT / "src"), MPLBACKEND="Agg"))
+        rc, out, err = proc.returncode, proc.stdout + proc.stderr, proc.stderr
+    elif os.environ.get("VIBROLAB_DOCS_SUBPROCESS") == "1":
+        rc, out, err = _run_subprocess(argv[1:], str(work))
+    else:
+        rc, out, err = _run_in_process(argv[1:], str(work))
+    output = err if quiet else out
+    if head:
+        output = "".join(output.splitlines(keepends=True)[:int(head.group(1))])
+    return rc, output
+
+
+@contextlib.contextmanager
+def work_folder(example: Example):
+    """A temporary folder to run *example* in (see the module docstring); removed afterwards."""
     with tempfile.TemporaryDirectory(prefix="vibrolab-docs-") as tmp:
         work = Path(tmp) / "repo"   # beside it a link to ../shared, as the repo root has
         work.mkdir()
         if SHARED_DATA.parent.is_dir():
             (Path(tmp) / "shared").symlink_to(SHARED_DATA.parent)
-        _work_folder(work, example or Example(ROOT, 0, "console", command, ""))
-        argv = [match for a in argv for match in (_glob(work, a) or [a])]   # as a shell expands *
-        if os.environ.get("VIBROLAB_DOCS_SUBPROCESS") == "1":
-            rc, out, err = _run_subprocess(argv, str(work))
-        else:
-            rc, out, err = _run_in_process(argv, str(work))
-        output = err if quiet else out
-    if head:
-        output = "".join(output.splitlines(keepends=True)[:int(head.group(1))])
-    return rc, output
+        _work_folder(work, example)
+        yield work
 
 
 def _glob(folder: Path, pattern: str) -> list[str]:

@@ -4,10 +4,14 @@ status checked; see doc_examples for the markers)."""
 
 import pytest
 
-from doc_examples import ROOT, collect, expected_status, outputs_match, run_console, run_python, skip_reason
+from doc_examples import (ROOT, collect, expected_status, outputs_match, run_console, run_python, skip_reason,
+                          work_folder)
 
 PAGES = sorted((ROOT / "docs").glob("*.md"))
-EXAMPLES = [ex for path in PAGES for ex in collect(path)]
+EXAMPLES = [ex for path in PAGES for ex in collect(path) if "session" not in ex.markers]
+SESSIONS: dict[str, list] = {}
+for _ex in (ex for path in PAGES for ex in collect(path) if "session" in ex.markers):
+    SESSIONS.setdefault(f"{_ex.path.name}:{_ex.markers['session']}", []).append(_ex)
 
 
 def test_examples_were_found():
@@ -40,6 +44,21 @@ def test_doc_example(example):
     else:
         failures = run_python(example)
         assert not failures, f"{example.id}:\n" + "\n".join(failures)
+
+
+@pytest.mark.parametrize("name", sorted(SESSIONS))
+def test_doc_session(name):
+    steps = SESSIONS[name]
+    reasons = [r for r in map(skip_reason, steps) if r]
+    if reasons:
+        pytest.skip(reasons[0])
+    with work_folder(steps[0]) as work:
+        for example in steps:
+            rc, got = run_console(example.source, example, work)
+            want_rc = expected_status(example)
+            assert rc == want_rc, f"{example.id}: `{example.source}` exited {rc}, the page shows {want_rc}:\n{got}"
+            assert outputs_match(got, example.expected), (
+                f"{example.id}: `{example.source}` printed\n{got}\nthe page says\n{example.expected}")
 
 
 def test_markers_steer_a_block(tmp_path):
