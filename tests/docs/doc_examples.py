@@ -196,7 +196,9 @@ def run_console(command: str, example: Example | None = None, work: Path | None 
 
     It runs in this process (``vibrolab.cli.main.main``, stdout and stderr captured together):
     a fresh interpreter per command would cost seconds of imports each. ``VIBROLAB_DOCS_SUBPROCESS=1``
-    runs each in its own interpreter instead. A ``python ...`` line (in a session) runs in its own."""
+    runs each in its own interpreter instead (a debugging aid: its stderr follows stdout, so a block
+    that shows a warning before the output reads differently). A ``python ...`` line (in a
+    session) always runs in its own."""
     if work is None:
         with work_folder(example or Example(ROOT, 0, "console", command, "")) as fresh:
             return run_console(command, example, fresh)
