@@ -219,8 +219,6 @@ def _kind(p: click.Parameter) -> tuple[str, tuple]:
 #: tested instead.  Keep this short: a new command is fuzzed unless it is listed here.
 NOT_FUZZED = {
     "app": "serves until Ctrl-C; its request handlers are fuzzed in-process instead (test_fuzz_app.py)",
-    "monitor trend": "open finding: with fewer measurements than a baseline needs, --json prints the onset "
-                     "baseline (NaN) as null — a silent null (monitoring/, docs/reliability.md)",
 }
 
 
@@ -406,6 +404,9 @@ def _scratch(p: str, allowed) -> bool:
 #: JSON keys documented to be null for a non-finite value (docs/conventions.md, SDOF: "Q of an
 #: undamped system is inf in Python, null in JSON").
 DOCUMENTED_NONFINITE = re.compile(r"(^|\.)quality_factor$")
+#: JSON keys that may be null only with their reason beside them (``monitor trend`` before a
+#: baseline: ``"baseline_note": "not enough data: a baseline needs 8 measurements, 1 available"``).
+NULL_WITH_REASON = {"baseline_mean": "baseline_note", "baseline_std": "baseline_note"}
 
 
 class _NonFinite:
@@ -442,6 +443,8 @@ class _NonFinite:
 
         if isinstance(obj, dict):
             for k, v in obj.items():
+                if v is None and k in NULL_WITH_REASON and not obj.get(NULL_WITH_REASON[k]):
+                    self._note(f"{key}.{k}" if key else str(k))  # a null without its reason
                 self._scan(v, f"{key}.{k}" if key else str(k))
         elif isinstance(obj, (list, tuple)):
             for v in obj[:1000]:

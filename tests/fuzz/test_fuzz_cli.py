@@ -33,11 +33,7 @@ MISSES = os.environ.get("VIBROLAB_FUZZ_MISSES")
 CMDS = fh.commands()
 
 #: (command, parameter, problem prefix) → owner and reason.  Matched failures are counted, not failed.
-KNOWN: dict[tuple[str, str, str], str] = {
-    # long profile: more whirl modes than the rotor has lightly damped ones are NaN columns → null
-    ("rotor campbell", "n_modes", "silent"): "rotor/: campbell pads missing branches with NaN (open, #15)",
-    ("rotor modes", "n_modes", "silent"): "rotor/: the same padding in the whirl-mode table (open, #15)",
-}
+KNOWN: dict[tuple[str, str, str], str] = {}  # none left: rotor --modes above the count is capped with a note
 
 COUNTS: dict[str, dict] = defaultdict(lambda: {"cases": 0, "exit0": 0, "exit2": 0, "failures": 0, "known": 0,
                                                "cpu_s": 0.0, "named": 0, "problems": defaultdict(int)})
@@ -125,9 +121,10 @@ def _argv(draw, cmd: fh.Command, w: Path):
         if param.group:  # the enclosing group's argument
             value = _value(draw, param, w)
             group_pos = [value] + group_pos[1:]
-        elif param.flag is None:  # an argument: replace the base's first positional (or add one)
+        elif param.flag is None:  # an argument: replace the base's positional in its place (or add one)
             value = _value(draw, param, w)
-            pos = [value] + pos[1:] if pos else [value]
+            at = [i for i, p in enumerate(p for p in cmd.params if p.flag is None and not p.group) if p is param][0]
+            pos = pos[:at] + [value] + pos[at + 1:] if len(pos) > at else pos + [value]
         elif param.kind == "flag":
             opts = opts + [(param.flag, None)]
         else:

@@ -128,6 +128,9 @@ def status(as_json, db):
 @db_option
 def trend(machine, point, features, plot, as_json, db):
     """Trend of FEATURES (default: velocity, kurtosis, envelope energy) at MACHINE / POINT."""
+    kind = plot.rsplit(".", 1)[-1].lower() if plot and "." in plot else "png"
+    if kind not in ("png", "svg"):  # before any work: a one-line error, not matplotlib's (#15)
+        raise click.BadParameter(f"{plot[:200]!r}: the plot is a PNG or SVG file (.png, .svg)", param_hint="--plot")
     h = _history(db)
     feats = list(features) or None
     pa = h.trend(machine, point, feats)
@@ -138,7 +141,7 @@ def trend(machine, point, features, plot, as_json, db):
 
         fig = plot_trends([pa.trends[f] for f in chosen], title=f"{machine} / {point}")
         with atomic_path(plot) as tmp:
-            fig.savefig(tmp, format=plot.rsplit(".", 1)[-1].lower() if "." in plot else "png", dpi=110)
+            fig.savefig(tmp, format=kind, dpi=110)
     if as_json:
         emit_json({"machine": machine, "point": point, "features": {f: pa.trends[f].to_dict() for f in chosen}})
         return

@@ -249,7 +249,9 @@ class Store(Closing):
 
     def require_feature(self, wide, name: str) -> None:
         if name not in wide.columns:
-            raise ParameterError(f"feature {name!r} is not recorded at this point (features: {', '.join(sorted(wide.columns))})")
+            names = sorted(wide.columns)  # a short line: the first few of the names recorded (#15)
+            shown = ", ".join(names[:6]) + (f", … ({len(names)} in all)" if len(names) > 6 else "")
+            raise ParameterError(f"feature {str(name)[:80]!r} is not recorded at this point (features: {shown})")
 
 
 def _band_text(band, where: str) -> str:

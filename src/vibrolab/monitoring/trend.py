@@ -56,9 +56,16 @@ class Onset:
             return f"no onset ({self.note})" if self.note else "no onset"
         return f"onset at measurement {self.onset_index}, detected at {self.detection_index} (CUSUM > {self.threshold:g})"
 
+    def _baseline_dict(self) -> dict:
+        """The baseline fields; with too few measurements for a baseline they are null *with* the
+        reason in ``baseline_note`` (never a bare null for NaN, #15)."""
+        if math.isfinite(self.baseline_mean) and math.isfinite(self.baseline_std):
+            return {"baseline_mean": self.baseline_mean, "baseline_std": self.baseline_std}
+        return {"baseline_mean": None, "baseline_std": None, "baseline_note": self.note or "no baseline"}
+
     def to_dict(self) -> dict:
         return {"detected": self.detected, "onset_index": self.onset_index, "detection_index": self.detection_index,
-                "baseline_mean": self.baseline_mean, "baseline_std": self.baseline_std, "log": self.log,
+                **self._baseline_dict(), "log": self.log,
                 "threshold": self.threshold, "method": f"self-starting one-sided CUSUM on {'ln x' if self.log else 'x'} (Page 1954; Hawkins 1987), h = {self.threshold:g}", "note": self.note}
 
 

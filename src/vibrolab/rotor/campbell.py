@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import math
 import dataclasses
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
 
-from ..exceptions import ModelError
+from ..exceptions import ModelError, VibrolabWarning
 from .model import Bearing, Rotor, check_speed_range
 from .modes import BASIS_PER_MODE, MIN_BASIS, ReducedBasis, rotor_modes
 
@@ -55,6 +56,7 @@ class CampbellDiagram:
     critical_speeds: tuple
     method: str
     rotor_name: str = "rotor"
+    note: str = ""  # why fewer branches than asked (the rotor has no more lightly damped modes)
 
     @property
     def speeds_rpm(self) -> np.ndarray:
@@ -70,7 +72,7 @@ class CampbellDiagram:
                 "damped_natural_frequencies_hz": self.damped_natural_frequencies_hz.tolist(),
                 "logarithmic_decrements": self.logarithmic_decrements.tolist(),
                 "whirl": [list(w) for w in self.whirl], "orders": list(self.orders),
-                "critical_speeds": [c.to_dict() for c in self.critical_speeds]}
+                "critical_speeds": [c.to_dict() for c in self.critical_speeds], **({"note": self.note} if self.note else {})}
 
     def summary(self) -> str:
         lines = [f"Campbell diagram of {self.rotor_name}: {len(self.speeds)} speeds "
@@ -81,7 +83,7 @@ class CampbellDiagram:
             lines.append("  none in the range")
         for c in self.critical_speeds:
             lines.append(f"  {c.speed * 60 / TWO_PI:11.6g}  {c.order:5g}  {c.mode:4d}  {c.whirl:8s}  {c.logarithmic_decrement:7.4g}")
-        return "\n".join(lines)
+        return "\n".join(lines + ([f"note: {self.note}"] if self.note else []))
 
     def to_dataframe(self):
         import pandas as pd
@@ -160,13 +162,16 @@ def campbell(rotor: Rotor, speeds, *, n_modes: int = 6, orders=(1,), method: str
     basis = ReducedBasis(rotor, max(BASIS_PER_MODE * n_modes, MIN_BASIS), refs) if method == "reduced" else None
     W = np.full((speeds.size, n_modes), np.nan)
     D = np.full_like(W, np.nan)
-    whirl = []
+    whirl, found = [], n_modes
     for i, s in enumerate(speeds):
         W[i], D[i], labels = _branches(rotor, s, n_modes, method, basis)
         whirl.append(labels)
+        found = min(found, int(np.count_nonzero(np.isfinite(W[i]))))
+    note = _cap_note(rotor, n_modes, found)
+    W, D, whirl = W[:, :found], D[:, :found], [w[:found] for w in whirl]
     crit = []
     for order in orders:
-        for j in range(n_modes):
+        for j in range(found):
             g = W[:, j] - order * speeds
             for i in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
                 guess = _cubic_root(speeds, g, i)
@@ -174,7 +179,20 @@ def campbell(rotor: Rotor, speeds, *, n_modes: int = 6, orders=(1,), method: str
                 if c is not None:
                     crit.append(c)
     crit.sort(key=lambda c: (c.speed, c.order))
-    return CampbellDiagram(speeds, W, D, tuple(whirl), orders, tuple(crit), method, rotor.name)
+    return CampbellDiagram(speeds, W, D, tuple(whirl), orders, tuple(crit), method, rotor.name, note)
+
+
+def _cap_note(rotor, asked: int, found: int, what: str = "lightly damped whirl modes at every speed of the range") -> str:
+    """Fewer lightly damped whirl modes than asked at some speed: the branches are capped to the
+    count found at every speed (no NaN columns, #15), said in a note and a warning; none at all
+    is refused."""
+    if found == asked:
+        return ""
+    if found == 0:
+        raise ModelError(f"{rotor.name}: number of modes {asked} asked, no {what} found")
+    note = f"number of modes {asked} asked, {found} {what} found: {found} given"
+    warnings.warn(f"{rotor.name}: {note}", VibrolabWarning, stacklevel=3)
+    return note
 
 
 def _branches(rotor, speed, n_modes, method, basis):
@@ -236,17 +254,18 @@ class CriticalSpeedMap:
 
     bearing_stiffness: np.ndarray
     critical_speeds: np.ndarray  # (n_stiffness, n_modes)
+    note: str = ""  # why fewer modes than asked
 
     def to_dict(self) -> dict:
         return {"bearing_stiffness_n_m": self.bearing_stiffness.tolist(),
-                "critical_speeds_rpm": (self.critical_speeds * 60 / TWO_PI).tolist()}
+                "critical_speeds_rpm": (self.critical_speeds * 60 / TWO_PI).tolist(), **({"note": self.note} if self.note else {})}
 
     def summary(self) -> str:
         lines = ["undamped critical speed map (rpm), isotropic bearings", "  k [N/m]      " +
                  "  ".join(f"mode {j + 1:<4d}" for j in range(self.critical_speeds.shape[1]))]
         for k, row in zip(self.bearing_stiffness, self.critical_speeds * 60 / TWO_PI):
             lines.append(f"  {k:10.4g}  " + "  ".join(f"{v:9.6g}" for v in row))
-        return "\n".join(lines)
+        return "\n".join(lines + ([f"note: {self.note}"] if self.note else []))
 
     def to_dataframe(self):
         import pandas as pd
@@ -288,5 +307,7 @@ def critical_speed_map(rotor: Rotor, stiffness, *, n_modes: int = 4) -> Critical
         bearings = tuple(Bearing(b.node, kxx=kb, kyy=kb, name=b.name, pedestal=b.pedestal) for b in rotor.bearings)
         r = dataclasses.replace(rotor, bearings=bearings)
         c = synchronous_critical_speeds(r, n_modes=n_modes)
-        rows.append(np.concatenate([c, np.full(n_modes - c.size, np.nan)]))
-    return CriticalSpeedMap(k, np.array(rows))
+        rows.append(c)
+    found = min(c.size for c in rows)  # capped to the count at every stiffness: no NaN padding (#15)
+    note = _cap_note(rotor, n_modes, found, "forward synchronous critical speeds at every stiffness")
+    return CriticalSpeedMap(k, np.array([c[:found] for c in rows]), note)

@@ -91,6 +91,7 @@ class RotorModes(EigenvalueQuantities):
     dofs: tuple
     stable: bool
     method: str
+    note: str = ""  # why fewer modes than asked (the model has no more oscillatory modes)
 
     @property
     def damped_natural_frequencies(self) -> np.ndarray:
@@ -110,7 +111,7 @@ class RotorModes(EigenvalueQuantities):
                 "damped_natural_frequencies_hz": self.damped_natural_frequencies_hz.tolist(),
                 "damping_ratios": self.damping_ratios.tolist(),
                 "logarithmic_decrements": self.logarithmic_decrements.tolist(),
-                "whirl": list(self.whirl), "stable": self.stable}
+                "whirl": list(self.whirl), "stable": self.stable, **({"note": self.note} if self.note else {})}
 
     def summary(self) -> str:
         lines = [f"rotor modes at {self.speed * 60 / (2 * np.pi):.6g} rpm ({self.method}); "
@@ -119,7 +120,7 @@ class RotorModes(EigenvalueQuantities):
         for j, (fd, fn, ld, w) in enumerate(zip(self.damped_natural_frequencies_hz, self.natural_frequencies_hz,
                                                 self.logarithmic_decrements, self.whirl), 1):
             lines.append(f"{j:4d}  {fd:9.5g}  {fn:9.5g}  {ld:8.4g}   {w}")
-        return "\n".join(lines)
+        return "\n".join(lines + ([f"note: {self.note}"] if self.note else []))
 
     def to_dataframe(self):
         import pandas as pd
@@ -219,4 +220,5 @@ def rotor_modes(rotor, speed: float, *, n_modes: int = 6, method: str = "auto", 
     shapes = circularise(lam, shapes[:, :n_modes + 1], n_shaft=ns)[:, :n_modes]
     lam = lam[:n_modes]
     whirl = tuple(whirl_direction(shapes[:ns, j]) for j in range(shapes.shape[1]))
-    return RotorModes(float(speed), lam, shapes, whirl, rotor.dofs, modes.stable, method)
+    note = f"number of modes {n_modes} asked, {lam.size} oscillatory modes found: {lam.size} given" if lam.size < n_modes else ""
+    return RotorModes(float(speed), lam, shapes, whirl, rotor.dofs, modes.stable, method, note)
