@@ -195,8 +195,10 @@ def _input_files(spec: BatchSpec) -> set[str]:
 def _run_chunk_recording_inputs(spec, chunk):
     """``run_chunk`` in a worker process, with the (device, inode) of every file it read: the
     parent adds them to the run's inputs (the overwrite policy's audit hook sees only its own)."""
-    from ..io.output import guarded, input_ids
+    from ..io.output import active, guarded, input_ids
 
+    if active():  # an in-process worker (a Dask thread): the run's own audit hook records the reads
+        return run_chunk(spec, chunk), input_ids()
     with guarded():
         rows = run_chunk(spec, chunk)
         return rows, input_ids()
@@ -254,14 +256,18 @@ def _execute_dask(spec, chunks, todo, scheduler):
         from distributed import as_completed
     except ImportError:
         raise BatchError("scheduler needs dask.distributed: pip install 'vibrolab[batch]'") from None
+    from ..io.output import add_input_ids
     from ..validation import dask_client
 
     client, own = dask_client(scheduler, error=BatchError)
     try:
         spec_f = client.scatter(spec, broadcast=True)
-        futs = {client.submit(run_chunk, spec_f, chunks[i], key=f"vibrolab-{spec.fingerprint}-{i}", pure=False): i for i in todo}
+        futs = {client.submit(_run_chunk_recording_inputs, spec_f, chunks[i], key=f"vibrolab-{spec.fingerprint}-{i}",
+                              pure=False): i for i in todo}
         for fut in as_completed(list(futs)):
-            yield futs[fut], fut.result()
+            rows, read = fut.result()
+            add_input_ids(read)  # what the workers read counts as this run's inputs, as with local processes
+            yield futs[fut], rows
     finally:
         if own:
             client.close()
