@@ -150,7 +150,7 @@ class Store(Closing):
             row = conn.execute(select(S.machines).where(S.machines.c.name == name)).mappings().first()
             if row is None:
                 known = conn.execute(select(S.machines.c.name).order_by(S.machines.c.name)).scalars().all()
-                raise HistoryError(f"machine {name!r} is not in the store (machines: {', '.join(known) or 'none; add one with add-machine'})")
+                raise HistoryError(f"machine {name!r} is not in the store {_display(self.url)} (machines: {', '.join(known) or 'none; add one with add-machine'})")
         data = tomllib.loads(row["description"])
         data.pop("point", None)
         data.pop("alarms", None)
