@@ -268,7 +268,8 @@ def names_parameter(line: str, param: Param, value: str | None) -> bool:
     ``mass_per_length``, ``mass per length``), an argument's name (``MODEL``), or, for a file or
     folder, its name or the name of its folder.  One exception, click's: a value starting with
     ``-`` given where a positional belongs is read as an option, and the line names that token
-    (``No such option '-5'``) — the CLI cannot know which positional was meant.
+    (``No such option '-5'``) — the CLI cannot know which positional was meant; and ``--`` given
+    as a positional ends the options, so the error is about the tokens after it.
     """
     text = line.lower()
 
@@ -279,6 +280,8 @@ def names_parameter(line: str, param: Param, value: str | None) -> bool:
     keys |= {param.name, param.name.replace("_", " "), param.name.replace("_", "-"), param.metavar}
     if any(word(k) for k in keys if k):
         return True
+    if value == "--" and param.flag is None:
+        return True  # click's end of options: the rest of the line (the base's options) became positionals
     if value:
         m = re.search(r"no such option '(-[^']*)'", text)
         if value.startswith("-") and m and value.lower().startswith(m.group(1)):
