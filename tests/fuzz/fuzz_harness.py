@@ -219,8 +219,6 @@ def _kind(p: click.Parameter) -> tuple[str, tuple]:
 #: tested instead.  Keep this short: a new command is fuzzed unless it is listed here.
 NOT_FUZZED = {
     "app": "serves until Ctrl-C; its request handlers are fuzzed in-process instead (test_fuzz_app.py)",
-    "monitor trend": "open finding: with fewer measurements than a baseline needs, --json prints the onset "
-                     "baseline (NaN) as null — a silent null (monitoring/, docs/reliability.md)",
 }
 
 
@@ -270,7 +268,8 @@ def names_parameter(line: str, param: Param, value: str | None) -> bool:
     ``mass_per_length``, ``mass per length``), an argument's name (``MODEL``), or, for a file or
     folder, its name or the name of its folder.  One exception, click's: a value starting with
     ``-`` given where a positional belongs is read as an option, and the line names that token
-    (``No such option '-5'``) — the CLI cannot know which positional was meant.
+    (``No such option '-5'``) — the CLI cannot know which positional was meant; and ``--`` given
+    as a positional ends the options, so the error is about the tokens after it.
     """
     text = line.lower()
 
@@ -281,6 +280,8 @@ def names_parameter(line: str, param: Param, value: str | None) -> bool:
     keys |= {param.name, param.name.replace("_", " "), param.name.replace("_", "-"), param.metavar}
     if any(word(k) for k in keys if k):
         return True
+    if value == "--" and param.flag is None:
+        return True  # click's end of options: the rest of the line (the base's options) became positionals
     if value:
         m = re.search(r"no such option '(-[^']*)'", text)
         if value.startswith("-") and m and value.lower().startswith(m.group(1)):
@@ -406,6 +407,9 @@ def _scratch(p: str, allowed) -> bool:
 #: JSON keys documented to be null for a non-finite value (docs/conventions.md, SDOF: "Q of an
 #: undamped system is inf in Python, null in JSON").
 DOCUMENTED_NONFINITE = re.compile(r"(^|\.)quality_factor$")
+#: JSON keys that may be null only with their reason beside them (``monitor trend`` before a
+#: baseline: ``"baseline_note": "not enough data: a baseline needs 8 measurements, 1 available"``).
+NULL_WITH_REASON = {"baseline_mean": "baseline_note", "baseline_std": "baseline_note"}
 
 
 class _NonFinite:
@@ -442,6 +446,8 @@ class _NonFinite:
 
         if isinstance(obj, dict):
             for k, v in obj.items():
+                if v is None and k in NULL_WITH_REASON and not obj.get(NULL_WITH_REASON[k]):
+                    self._note(f"{key}.{k}" if key else str(k))  # a null without its reason
                 self._scan(v, f"{key}.{k}" if key else str(k))
         elif isinstance(obj, (list, tuple)):
             for v in obj[:1000]:
