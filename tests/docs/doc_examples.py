@@ -1,6 +1,8 @@
 """Run the examples of the Markdown docs: ```python (doctest ``>>>`` form) and ```console.
 
-A ```console block holds ``$ vibrolab ...`` lines, each followed by the output it printed; a
+A ```console block holds ``$ vibrolab ...`` and ``$ python examples/...`` lines, each followed by
+the output it printed (shell lines such as ``head`` or ``cut`` that show a file an earlier command
+wrote run only inside a session, see ``session`` below); a
 ```python block is a doctest session. Outputs are compared token by token: text must match
 (whitespace normalised) and numbers may differ by half a unit of the last printed digit or by a
 relative 1e-3, whichever is larger, so a new numpy/scipy release that moves the last digit does
@@ -156,7 +158,7 @@ def collect(path: Path) -> list[Example]:
                 while command.endswith("\\") and output:   # a command continued on the next line
                     more, _, output = output.partition("\n")
                     command = command[:-1] + " " + more.strip()
-                if command.startswith("vibrolab") or ("session" in markers and command.startswith("python ")):
+                if command.startswith(("vibrolab", "python examples/")):
                     found.append(Example(path, offset, "console", command, output, markers, index))
                     index += 1
                 offset += chunk.count("\n")
