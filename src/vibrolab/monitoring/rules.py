@@ -81,8 +81,10 @@ class RuleThresholds:
     electrical_energy_fraction: float = 0.2  # ... and share of the overall velocity energy
     shaft_min_zone: str = "B"
     # issue 16 (docs/monitoring.md, "Thresholds and the data that chose them")
-    # BPFO must be the carrier of its ±1x cluster: a sideband ≥ this × the line and it is not named outer race
-    outer_race_max_sideband_ratio: float = 1.0
+    # a ±1x sideband ≥ this × the BPFO line withdraws the outer race (opt-in; off by default: real
+    # outer races away from the load zone carry sidebands up to 1.6 × BPFO, and on the development
+    # data the check withdrew nothing else)
+    outer_race_max_sideband_ratio: float = math.inf
     inner_race_min_sidebands: int = 1  # BPFI (or 2·BPFI) needs this many significant ±1x sidebands
     # an FTF comb alone names the cage only when asked: it is equally a ball defect's cage-speed modulation
     cage_named_alone: bool = False
