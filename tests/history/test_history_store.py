@@ -284,3 +284,25 @@ def test_dashboard_escapes_hostile_names(tmp_path):
     refresh_point(h.store, pid)
     html_text = build_dashboard(h).to_html()
     assert evil not in html_text and "&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt;" in html_text
+
+
+def test_ingest_says_when_it_creates_a_point(tmp_path, run_cli):
+    """A point name the machine does not have (a typo: 'de' for 'DE') is created, and said so."""
+    import json
+
+    import vibrolab
+
+    _synthetic_csvs(tmp_path / "rec", 1)
+    db = f"sqlite:///{tmp_path / 'p.db'}"
+    h = vibrolab.History(db, create=True)
+    h.add_machine(MACHINE)
+    code, out, err = run_cli("monitor", "ingest", tmp_path / "rec", "-m", "CWRU rig", "-p", "DE", "--db", db, "--fs", "12 kHz")
+    assert code == 0 and "1 added" in out and "new point" not in out, out + err
+    code, out, err = run_cli("monitor", "ingest", tmp_path / "rec", "-m", "CWRU rig", "-p", "de", "--db", db,
+                             "--fs", "12 kHz", "--json")
+    assert code == 0, err
+    assert json.loads(out)["new_points"] == ["de"]
+    code, out, err = run_cli("monitor", "ingest", tmp_path / "rec", "-m", "CWRU rig", "-p", "de", "--db", db, "--fs", "12 kHz")
+    assert code == 0 and "new point" not in out  # created once; now it is one of the machine's points
+    rep = h.ingest(tmp_path / "rec", machine="CWRU rig", point="FE", fs_hz=12000.0)
+    assert rep.new_points == ["FE"] and "the machine's points before: DE, de" in rep.summary()

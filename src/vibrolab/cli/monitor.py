@@ -48,7 +48,7 @@ def add_machine(machine_file, db):
 @monitor.command("ingest")
 @click.argument("inputs", nargs=-1, required=True, type=click.Path())
 @click.option("--machine", "-m", required=True, help="Machine name (as registered).")
-@click.option("--point", "-p", required=True, help="Measurement point (created if new).")
+@click.option("--point", "-p", required=True, help="Measurement point (created if new, and the run says so).")
 @click.option("--manifest", type=click.Path(dir_okay=False, exists=True), default=None,
               help="CSV with file,timestamp,fs_hz,speed_rpm[,units,point,load] (default: manifest.csv in a folder).")
 @click.option("--units", default=None, help="Units of the recordings (g, m/s^2) when neither file nor manifest says.")

@@ -27,12 +27,18 @@ class IngestReport:
     skipped: list[str] = field(default_factory=list)  # already stored
     errors: list[str] = field(default_factory=list)  # one line each
     points: set = field(default_factory=set)
+    new_points: list[str] = field(default_factory=list)  # created by this ingest (a typo shows here)
+    machine_points: list[str] = field(default_factory=list)  # the machine's points before it
 
     def summary(self) -> str:
-        return f"{len(self.added)} added, {len(self.skipped)} already stored, {len(self.errors)} error(s)"
+        text = f"{len(self.added)} added, {len(self.skipped)} already stored, {len(self.errors)} error(s)"
+        if self.new_points:
+            before = ", ".join(self.machine_points) or "none"
+            text += f"; new point(s) created: {', '.join(self.new_points)} (the machine's points before: {before})"
+        return text
 
     def to_dict(self) -> dict:
-        return {"added": self.added, "skipped": self.skipped, "errors": self.errors}
+        return {"added": self.added, "skipped": self.skipped, "errors": self.errors, "new_points": self.new_points}
 
 
 def _pick_channel(sig, channel, machine):
@@ -218,9 +224,12 @@ def ingest(store: Store, inputs, *, machine: str, point: str, manifest=None, uni
     specs = collect_files(inputs, manifest=manifest)
     jobs, pids = [], {}
     known: dict[int, set] = {}
+    report.machine_points = [r["name"] for r in store.points() if r["machine"] == machine]
     for spec in specs:
         pname = spec.point or point
         if pname not in pids:
+            if pname not in report.machine_points:
+                report.new_points.append(pname)
             pids[pname] = store.ensure_point(machine, pname)
             known[pids[pname]] = store.known_hashes(pids[pname])
         pid = pids[pname]
