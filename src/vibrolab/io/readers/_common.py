@@ -1,13 +1,14 @@
-"""Helpers shared by the readers: size limits, file checks, time columns, array orientation."""
+"""Helpers shared by the readers: size limits, file checks, time columns, stored rates, array orientation."""
 
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ...exceptions import SignalError
+from ...exceptions import SignalError, VibrolabWarning
 from ...signal.record import check_signal_fs
 
 #: Largest signal file (bytes on disk) the readers open.  A CWRU record is 3 MB, an IMS
@@ -58,6 +59,54 @@ def _fs_from_time(t: np.ndarray, where: str) -> tuple[float, float]:
         )
     # Round-off in stored time stamps: 1/step of 1/25600 s reads 25600.0000000002; keep 12 digits.
     return float(f"{1.0 / step:.12g}"), float(t[0])
+
+
+#: Relative difference between a given sampling rate and the one a file stores (its header, an
+#: ``fs`` variable, a time column or step) above which the given rate is doubted (0.5 %: a text
+#: file's rounded time stamps stay well inside it, a wrong rate — 2×, 12 vs 48 kHz — never does).
+FS_STORED_RTOL = 0.005
+
+
+def fs_given_or_stored(user_fs, stored, where: str, meta: dict, *, stacklevel: int) -> float | None:
+    """The rate to read at: the given ``user_fs`` if any, else the file's own; ``stored`` is None
+    or (the file's rate in Hz, where the file says it: "the time column", "the WAV header").
+
+    A given rate that differs from the stored one by more than :data:`FS_STORED_RTOL` is still
+    used (the user may know the file is wrong) but not silently: a VibrolabWarning names both,
+    and ``meta["fs_doubt"]`` holds the same sentence, which ``diagnose`` turns into a
+    sampling-rate doubt (it names no fault and calls nothing healthy).  ``meta["fs_listed_hz"]`` is the
+    stored rate (the given one where the two agree), so a later ``diagnose(..., fs=)`` is checked
+    against it as well.  ``stacklevel`` points the warning at the caller of ``read_signal``.
+    """
+    if stored is None:
+        return user_fs
+    stored_fs, what = stored
+    if user_fs is None:
+        meta["fs_listed_hz"] = stored_fs
+        return stored_fs
+    if abs(user_fs / stored_fs - 1) <= FS_STORED_RTOL:
+        meta["fs_listed_hz"] = user_fs  # equal within the round-off of stored time stamps: no doubt
+        return user_fs
+    msg = f"{where}: fs {user_fs:g} Hz was given, but {what} says {stored_fs:.6g} Hz; the given fs is used"
+    warnings.warn(msg, VibrolabWarning, stacklevel=stacklevel + 1)
+    meta["fs_listed_hz"] = stored_fs  # diagnose compares the rate it analyses at with this
+    meta["fs_doubt"] = msg  # diagnose then names no bearing fault (the lines would not fit)
+    return user_fs
+
+
+def stored_fs_key(items, keys, where: str, user_fs) -> tuple[float, str] | None:
+    """(rate, "its stored 'fs'") of the first of ``keys`` that ``items`` (an .npz's arrays, a .mat's
+    variables) holds as one number; read even where fs is given, so that the two are compared.
+    A stored value that is no rate is an error unless fs is given (which then stands in for it)."""
+    for key in keys:
+        if key in items and np.asarray(items[key]).size == 1:
+            try:
+                return check_signal_fs(np.asarray(items[key]).ravel()[0], f"{where}: {key}"), f"its stored {key!r}"
+            except SignalError:
+                if user_fs is None:
+                    raise
+                return None
+    return None
 
 
 def _is_signal_array(v) -> bool:

@@ -11,7 +11,7 @@ import numpy as np
 
 from ...exceptions import SignalError, VibrolabWarning
 from ...signal.record import Signal
-from ._common import _as_channels, _is_signal_array
+from ._common import _as_channels, _is_signal_array, fs_given_or_stored, stored_fs_key
 
 
 def _ranges(*spans):
@@ -86,18 +86,15 @@ def _read_mat(p: Path, user_fs, variable) -> Signal:
             + ", ".join(f"{k} {candidates[k].shape}" for k in candidates)
         )
     arr = np.asarray(m[chosen], dtype=float)
-    fs_val = user_fs
-    if fs_val is None:
-        for key in ("fs", "Fs", "FS", "sr", "sample_rate", "sampling_rate", "SampleRate"):
-            if key in m and np.asarray(m[key]).size == 1:
-                fs_val = float(np.asarray(m[key]).ravel()[0])
-                break
-    if fs_val is None:
+    stored = stored_fs_key(m, ("fs", "Fs", "FS", "sr", "sample_rate", "sampling_rate", "SampleRate"), where, user_fs)
+    if user_fs is None and stored is None:
         raise SignalError(f"{where}: variable {chosen!r} has no stored sampling rate; give fs (e.g. fs='12 kHz')")
+    meta = {"format": "mat", "variable": chosen}
+    fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=3)
     data = _as_channels(arr)
     n = data.shape[0]
     chans = (chosen,) if n == 1 else tuple(f"{chosen}[{j}]" for j in range(n))
-    return Signal(data, fs_val, chans, ("unknown",) * n, where, {"format": "mat", "variable": chosen})
+    return Signal(data, fs_val, chans, ("unknown",) * n, where, meta)
 
 
 def _read_cwru(p: Path, m: dict, cwru_vars, user_fs) -> Signal:
@@ -154,10 +151,10 @@ def _read_mfpt(p: Path, user_fs) -> Signal:
             meta["load_lbs"] = float(np.asarray(load).ravel()[0])
         except (TypeError, ValueError):
             meta["load_lbs"] = str(load)
-    stored = float(np.asarray(b.sr).ravel()[0]) if hasattr(b, "sr") else None
-    fs_val = user_fs if user_fs is not None else stored
-    if fs_val is None:
+    stored = stored_fs_key({"sr": b.sr}, ("sr",), where, user_fs) if hasattr(b, "sr") else None
+    if user_fs is None and stored is None:
         raise SignalError(f"{where}: MFPT struct has no 'sr' field; give fs")
+    fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=4)
     return Signal(gs, fs_val, ("gs",), ("g (assumed)",), where, meta)
 
 

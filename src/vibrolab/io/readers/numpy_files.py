@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from ...exceptions import SignalError
-from ...signal.record import Signal, check_signal_fs
-from ._common import MAX_DECOMPRESSED_BYTES, _TIME_NAMES, _as_channels, _fs_from_time, _is_signal_array
+from ...signal.record import Signal
+from ._common import (MAX_DECOMPRESSED_BYTES, _TIME_NAMES, _as_channels, _fs_from_time, _is_signal_array,
+                      fs_given_or_stored, stored_fs_key)
 
 
 def _load_npy(p: Path, **kw):
@@ -48,7 +49,9 @@ def _looks_like_time(row: np.ndarray) -> bool:
     return bool(step > 0 and np.all(dt > 0) and np.max(np.abs(dt - step)) <= 1e-6 * step + 1e-12 * abs(row[-1]))
 
 
-def _array_to_signal(arr, where, user_fs, time_column, meta, names=None) -> Signal:
+def _array_to_signal(arr, where, user_fs, time_column, meta, names=None, stored=None) -> Signal:
+    """A Signal from an array; ``stored`` is (rate, where the file says it) of a stored ``fs`` key,
+    which stands before a time row; a given ``user_fs`` is checked against either."""
     arr = np.asarray(arr)
     if arr.dtype.kind not in "fiu":
         raise SignalError(f"{where}: array of dtype {arr.dtype} is not numeric samples")
@@ -67,12 +70,11 @@ def _array_to_signal(arr, where, user_fs, time_column, meta, names=None) -> Sign
         tcol = 0
     if tcol is not None:
         fs_t, t0 = _fs_from_time(data[tcol], where)
-        fs_val = user_fs if user_fs is not None else fs_t
         meta["t0"] = t0
-    else:
-        if user_fs is None:
-            raise SignalError(f"{where}: no time row and no stored sampling rate; give fs (e.g. fs='25.6 kHz')")
-        fs_val = user_fs
+        stored = stored or (fs_t, "the time row")
+    elif user_fs is None and stored is None:
+        raise SignalError(f"{where}: no time row and no stored sampling rate; give fs (e.g. fs='25.6 kHz')")
+    fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=4)
     cols = [j for j in range(n) if j != tcol]
     if not cols:
         raise SignalError(f"{where}: only a time row, no signal channels")
@@ -101,24 +103,19 @@ def _read_npz(p: Path, user_fs, variable, time_column) -> Signal:
         raise
     except ValueError as exc:  # object arrays (pickles) are refused, as for .npy
         raise SignalError(f"{where}: cannot read NumPy file ({exc})".splitlines()[0]) from None
-    fs_val = user_fs
-    if fs_val is None:
-        for key in ("fs", "sr", "sample_rate", "sampling_rate"):
-            if key in items and np.asarray(items[key]).size == 1:
-                fs_val = check_signal_fs(float(np.asarray(items[key]).ravel()[0]), f"{where}: {key}")
-                break
+    stored = stored_fs_key(items, ("fs", "sr", "sample_rate", "sampling_rate"), where, user_fs)
     arrays = {k: v for k, v in items.items() if _is_signal_array(v)}
     meta = {"format": "npz"}
     if variable is not None:
         if variable not in items:
             raise SignalError(f"{where}: no array {variable!r} (keys: {', '.join(items)})")
         meta["variable"] = variable
-        return _array_to_signal(items[variable], where, fs_val, time_column, meta)
+        return _array_to_signal(items[variable], where, user_fs, time_column, meta, stored=stored)
     time_keys = [k for k in arrays if k.lower() in _TIME_NAMES and arrays[k].ndim == 1]
     if len(arrays) == 1:
         k = next(iter(arrays))
         meta["variable"] = k
-        return _array_to_signal(arrays[k], where, fs_val, time_column, meta)
+        return _array_to_signal(arrays[k], where, user_fs, time_column, meta, stored=stored)
     if not arrays:
         raise SignalError(f"{where}: no numeric signal array among keys {', '.join(items)}")
     one_d = {k: np.asarray(v).ravel() for k, v in arrays.items() if np.asarray(v).ndim == 1 or 1 in np.shape(v)}
@@ -128,11 +125,12 @@ def _read_npz(p: Path, user_fs, variable, time_column) -> Signal:
         if time_keys:
             tk = time_keys[0]
             fs_t, t0 = _fs_from_time(one_d[tk], where)
-            fs_val = fs_val if fs_val is not None else fs_t
+            stored = stored or (fs_t, f"its time array {tk!r}")
             meta["t0"] = t0
             keys.remove(tk)
-        if fs_val is None:
+        if user_fs is None and stored is None:
             raise SignalError(f"{where}: no 'fs' or 'time' array stored; give fs")
+        fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=3)
         meta["file_columns"] = None
         meta.pop("file_columns")
         return Signal(np.vstack([one_d[k] for k in keys]), fs_val, tuple(keys), ("unknown",) * len(keys), where, meta)

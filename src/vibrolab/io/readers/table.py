@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import re
-import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ...exceptions import SignalError, VibrolabWarning
+from ...exceptions import SignalError
 from ...signal.record import Signal
-from ._common import _TIME_NAMES, _fs_from_time
+from ._common import _TIME_NAMES, _fs_from_time, fs_given_or_stored
 
 #: IMS bearing snapshots hold 20 480 points per 1-s record; the IMS readme says "sampling rate
 #: set at 20 kHz".  20 480 Hz is the rate most analyses use (MANIFEST.md flags this as
@@ -100,13 +99,8 @@ def _read_table(p: Path, user_fs, time_column) -> Signal:
     meta: dict = {"format": "table"}
     if tcol is not None:
         fs_t, t0 = _fs_from_time(arr[:, tcol], where)
-        fs_val = user_fs if user_fs is not None else fs_t
+        fs_val = fs_given_or_stored(user_fs, (fs_t, "the time column"), where, meta, stacklevel=3)
         meta["t0"] = t0
-        meta["fs_listed_hz"] = fs_t  # diagnose compares the rate it analyses at with this
-        if user_fs is not None and abs(user_fs / fs_t - 1) > 0.005:  # the given rate wins, but not silently
-            msg = f"{where}: fs {user_fs:g} Hz was given, but the time column says {fs_t:.6g} Hz; the given fs is used"
-            warnings.warn(msg, VibrolabWarning, stacklevel=4)
-            meta["fs_doubt"] = msg  # diagnose then names no bearing fault (the lines would not fit)
     else:
         if user_fs is None:
             raise SignalError(

@@ -8,7 +8,7 @@ import numpy as np
 
 from ...exceptions import SignalError
 from ...signal.record import Signal
-from ._common import _fs_from_time
+from ._common import _fs_from_time, fs_given_or_stored
 
 
 def _read_uff(p: Path, user_fs, variable) -> Signal:
@@ -43,19 +43,31 @@ def _read_uff(p: Path, user_fs, variable) -> Signal:
     if len(n) != 1:
         raise SignalError(f"{where}: UFF time records have different lengths {sorted(n)} (mismatched lengths)")
     data = np.vstack([np.real(np.asarray(s["data"], dtype=complex)) for s in timed])
-    fs_val = user_fs
-    if fs_val is None:
-        x = np.asarray(timed[0].get("x", []), dtype=float)
-        inc = float(timed[0].get("abscissa_inc", 0.0) or 0.0)
-        if inc > 0:
-            fs_val = 1.0 / inc
-        elif x.size >= 2:
-            fs_val, _ = _fs_from_time(x, where)
-        else:
-            raise SignalError(f"{where}: UFF record has no abscissa increment; give fs")
+    meta = {"format": "uff58"}
+    fs_val = fs_given_or_stored(user_fs, _stored_rate(timed[0], where, user_fs), where, meta, stacklevel=3)
     names = []
     for j, s in enumerate(timed):
         name = str(s.get("id1") or "").strip() or f"node{s.get('rsp_node', j)}_dir{s.get('rsp_dir', '')}"
         names.append(name if name not in names else f"{name}_{j}")
     units = tuple(str(s.get("ordinate_axis_units_lab") or "unknown").strip() or "unknown" for s in timed)
-    return Signal(data, fs_val, tuple(names), units, where, {"format": "uff58"})
+    return Signal(data, fs_val, tuple(names), units, where, meta)
+
+
+def _stored_rate(record: dict, where: str, user_fs) -> tuple[float, str] | None:
+    """(rate, where) from a UFF 58 record's abscissa increment (record 7), else its
+    abscissa values; read even where fs is given, so that the two are compared."""
+    inc = float(record.get("abscissa_inc", 0.0) or 0.0)
+    if inc > 0:
+        return 1.0 / inc, "its abscissa increment"
+    x = np.asarray(record.get("x", []), dtype=float)
+    if x.size >= 2:
+        try:
+            return _fs_from_time(x, where)[0], "its abscissa"
+        except SignalError:
+            if user_fs is None:
+                raise
+            return None  # a given fs stands in for an abscissa that is no time base
+    if user_fs is None:
+        raise SignalError(f"{where}: UFF record has no abscissa increment; give fs")
+    return None
+

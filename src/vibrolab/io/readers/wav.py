@@ -8,6 +8,7 @@ import numpy as np
 
 from ...exceptions import SignalError
 from ...signal.record import Signal
+from ._common import fs_given_or_stored
 
 
 def _check_wav_length(p: Path) -> None:
@@ -64,5 +65,6 @@ def _read_wav(p: Path, user_fs) -> Signal:
     n = data.shape[0]
     if data.shape[1] == 0:
         raise SignalError(f"{where}: WAV file holds no samples")
-    fs_val = user_fs if user_fs is not None else float(rate)
-    return Signal(data, fs_val, tuple(f"ch{j}" for j in range(n)), (unit,) * n, where, {"format": "wav"})
+    meta = {"format": "wav"}
+    fs_val = fs_given_or_stored(user_fs, (float(rate), "the file's header"), where, meta, stacklevel=3)
+    return Signal(data, fs_val, tuple(f"ch{j}" for j in range(n)), (unit,) * n, where, meta)
