@@ -128,12 +128,10 @@ def main(argv=None) -> int:
     import warnings
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    debug = "--debug" in argv
-    if debug:  # accepted anywhere on the line, not only before the sub-command
-        argv = [a for a in argv if a != "--debug"]
-    overwrite = "--overwrite" in argv
-    if overwrite:  # global like --debug (sdof and simulate already own --force)
-        argv = [a for a in argv if a != "--overwrite"]
+    # accepted anywhere on the line, not only before the sub-command; --overwrite is global like
+    # --debug (sdof and simulate already own --force)
+    argv, flags = take_global_flags(argv)
+    debug, overwrite = "--debug" in flags, "--overwrite" in flags
     from ..io.output import guarded
 
     empty = _empty_value(argv)
@@ -197,6 +195,69 @@ def main(argv=None) -> int:
     finally:
         warnings.showwarning = previous
     return 0
+
+
+#: Flags of the ``vibrolab`` group accepted anywhere on the line, after the sub-command too.
+GLOBAL_FLAGS = ("--debug", "--overwrite")
+
+
+def take_global_flags(argv) -> tuple[list[str], set[str]]:
+    """(argv without the global flags, the set of those given).  An element is a global flag only
+    where it is one: not the value of an option that takes one (``report --set --debug``, a
+    ``--units --overwrite``) and not after ``--``.  Which options take values, and how many, is
+    read from click's own command objects, following the sub-commands named on the line."""
+    cmd, kept, found = cli, [], set()
+    ctx = click.Context(cli, info_name="vibrolab", resilient_parsing=True)
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        i += 1
+        if a == "--":  # end of options: the rest are arguments
+            kept.extend(argv[i - 1:])
+            break
+        if a in GLOBAL_FLAGS:
+            found.add(a)
+            continue
+        kept.append(a)
+        if a.startswith("-") and len(a) > 1:
+            n = _values_taken(cmd, ctx, a, argv[i] if i < len(argv) else None)
+            kept.extend(argv[i:i + n])
+            i += n
+        elif isinstance(cmd, click.Group):
+            try:
+                sub = cmd.get_command(ctx, a)
+            except Exception:  # a module that fails to import: click reports it in the real run
+                sub = None
+            if sub is not None:
+                cmd, ctx = sub, click.Context(sub, info_name=a, parent=ctx, resilient_parsing=True)
+    return kept, found
+
+
+def _values_taken(cmd, ctx, token: str, following) -> int:
+    """How many of the next elements are values of ``token``, an option of ``cmd``: 0 for a flag,
+    an unknown option, ``--opt=value`` or ``-oVALUE`` (one element); else the option's nargs."""
+    if token.startswith("--") and "=" in token:
+        return 0
+    if token.startswith("--"):
+        short = None
+    else:  # -abc: flags a, b, c; -ovalue: -o with its value attached
+        short = next((k for k in range(1, len(token)) if _value_option(cmd, ctx, "-" + token[k])), None)
+        if short is None or short < len(token) - 1:
+            return 0
+        token = "-" + token[short]
+    p = _value_option(cmd, ctx, token)
+    looks_like_option = following is None or (following.startswith("-") and len(following) > 1)
+    if p is None or (getattr(p, "_flag_needs_value", False) and looks_like_option):
+        return 0  # an option whose value may be left out takes no option-like element (as click)
+    return p.nargs
+
+
+def _value_option(cmd, ctx, opt: str):
+    """The option of ``cmd`` spelled ``opt`` that takes a value, or None."""
+    for p in cmd.get_params(ctx):
+        if isinstance(p, click.Option) and not (p.is_flag or p.count) and opt in p.opts:
+            return p
+    return None
 
 
 #: Longest command-line value accepted (a path is at most 4096 bytes on Linux).
