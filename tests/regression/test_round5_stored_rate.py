@@ -1,7 +1,7 @@
 """A sampling rate given against the rate a file stores itself (round 5).
 
 Every reader whose format stores a rate (an .npz/.mat ``fs`` key, an MFPT struct's ``sr``, a
-time row or array, a WAV header, a UFF 58 abscissa increment) uses a given fs that differs from
+time row, array or .mat vector, a WAV header, a UFF 58 abscissa increment) uses a given fs that differs from
 the stored one, but warns naming both, and ``diagnose`` reads it as a sampling-rate doubt: it
 names no fault and calls nothing healthy.  An equal rate is silent.  (The table reader's own
 check, 70595fd, is in tests/monitoring/test_verdict_round4.py.)
@@ -51,6 +51,12 @@ def _mat_fs(p):
     scipy.io.savemat(p, {"acc": _x(), "fs": FS})
 
 
+def _mat_time(p):
+    import scipy.io
+
+    scipy.io.savemat(p, {"acc": _x(), "t": np.arange(N) / FS})  # the time vector is no channel
+
+
 def _mfpt(p):
     import scipy.io
 
@@ -74,6 +80,7 @@ FILES = [
     ("time.npy", _npy_time, "the time row"),
     ("rec.wav", _wav, "the file's header"),
     ("fs.mat", _mat_fs, "its stored 'fs'"),
+    ("time.mat", _mat_time, "its time vector 't'"),
     ("mfpt.mat", _mfpt, "its stored 'sr'"),
     ("rec.uff", _uff, "its abscissa increment"),
 ]

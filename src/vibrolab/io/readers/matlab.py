@@ -11,7 +11,7 @@ import numpy as np
 
 from ...exceptions import SignalError, VibrolabWarning
 from ...signal.record import Signal
-from ._common import _as_channels, _is_signal_array, fs_given_or_stored, stored_fs_key
+from ._common import _TIME_NAMES, _as_channels, _fs_from_time, _is_signal_array, fs_given_or_stored, stored_fs_key
 
 
 def _ranges(*spans):
@@ -68,6 +68,9 @@ def _read_mat(p: Path, user_fs, variable) -> Signal:
     if cwru and variable is None:
         return _read_cwru(p, m, cwru, user_fs)
     candidates = {k: np.asarray(m[k]) for k in names if _is_signal_array(m[k])}
+    times = {k: v for k, v in candidates.items() if k.lower() in _TIME_NAMES and 1 in v.shape}
+    if len(candidates) > len(times):  # a time vector beside the signal is its time base, not a channel
+        candidates = {k: v for k, v in candidates.items() if k not in times}
     if variable is not None:
         if variable not in m:
             raise SignalError(f"{where}: no variable {variable!r} (variables: {', '.join(names)})")
@@ -85,16 +88,27 @@ def _read_mat(p: Path, user_fs, variable) -> Signal:
             f"{where}: several signal variables, choose one with variable=: "
             + ", ".join(f"{k} {candidates[k].shape}" for k in candidates)
         )
-    arr = np.asarray(m[chosen], dtype=float)
+    data = _as_channels(np.asarray(m[chosen], dtype=float))
     stored = stored_fs_key(m, ("fs", "Fs", "FS", "sr", "sample_rate", "sampling_rate", "SampleRate"), where, user_fs)
+    stored = stored or _time_vector_rate(times, chosen, data.shape[1], where)
     if user_fs is None and stored is None:
         raise SignalError(f"{where}: variable {chosen!r} has no stored sampling rate; give fs (e.g. fs='12 kHz')")
     meta = {"format": "mat", "variable": chosen}
     fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=3)
-    data = _as_channels(arr)
     n = data.shape[0]
     chans = (chosen,) if n == 1 else tuple(f"{chosen}[{j}]" for j in range(n))
     return Signal(data, fs_val, chans, ("unknown",) * n, where, meta)
+
+
+def _time_vector_rate(times: dict, chosen: str, n_samples: int, where: str) -> tuple[float, str] | None:
+    """(rate, "its time vector 't'") from a uniform time variable as long as the chosen signal."""
+    for k, v in times.items():
+        if k != chosen and v.size == n_samples:
+            try:
+                return _fs_from_time(np.asarray(v, dtype=float).ravel(), where)[0], f"its time vector {k!r}"
+            except SignalError:
+                continue  # not a uniform time base: no stored rate (fs must then be given)
+    return None
 
 
 def _read_cwru(p: Path, m: dict, cwru_vars, user_fs) -> Signal:
