@@ -126,11 +126,13 @@ def require_choice(value, name: str, choices, *, where: str | None = None, error
 
 
 def require_size(count, name: str, limit: int = MAX_ELEMENTS, *, what: str = "values",
-                 where: str | None = None, error=ParameterError) -> int:
-    """Guard an allocation: ``count`` ≤ ``limit`` before anything is allocated."""
+                 where: str | None = None, error=ParameterError, cost: str | None = None) -> int:
+    """Guard an allocation: ``count`` ≤ ``limit`` before anything is allocated.  ``cost``, when
+    given, says in a few words what the limit itself costs (appended in parentheses)."""
     n = require_int(count, name, minimum=0, where=where, error=error)
     if n > limit:
-        raise error(f"{_prefix(where)}{name} asks for {n:,} {what}; the limit is {limit:,}")
+        raise error(f"{_prefix(where)}{name} asks for {n:,} {what}; the limit is {limit:,}"
+                    + (f" ({cost})" if cost else ""))
     return n
 
 

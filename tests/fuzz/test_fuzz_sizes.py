@@ -35,9 +35,10 @@ OWNED: dict[str, str] = {}  # case id → owner: reason (xfail until their branc
 
 #: Cases that must *succeed* within the bounds (exit 0, < 1 GiB): the size defaults make them
 #: cheap (above 300 dofs the lowest 20 modes by the sparse solver; mode shapes left out of the
-#: JSON above 100,000 values).  CPU bound 30 s: building 200,000 elements from the library
-#: spec takes ~7 s on the shared machine (model/spec.py; the speed issue).  Long profile only.
-SUCCEED = {"chain n=200000": 30.0}
+#: JSON above 100,000 values).  CPU bound 30 s: building the largest chain the library allows
+#: (100,000 masses, library/basic.py MAX_CHAIN_MASSES) takes ~7 s on the shared machine
+#: (model/spec.py, one record per mass; the speed issue).  Long profile only.
+SUCCEED = {"chain n=100000": 30.0}
 
 CASES = {
     "spectrum nfft 1e9": ["spectrum", "{w}/rec.csv", "--nfft", "1000000000"],
@@ -48,6 +49,7 @@ CASES = {
     "shaking-table 1e6 s record": ["shaking-table", "--synthetic", "duration=1e6s"],
     "simulate 1e7 s": ["simulate", "sdof", "--duration", "1e7 s"],
     "ride 1e6 s": ["ride", "quarter-car-2dof", "--road", "iso8608:C", "--speed", "20 m/s", "--duration", "1e6 s"],
+    "chain n=100000": ["modes", "chain", "--set", "n=100000", "--json"],
     "chain n=200000": ["modes", "chain", "--set", "n=200000", "--json"],
     "chain n=20000 all modes": ["modes", "chain", "--set", "n=20000", "--modes", "all"],
     "models show chain n=1e9": ["models", "show", "chain", "--set", "n=1e9"],
@@ -75,7 +77,7 @@ LONG = __import__("os").environ.get("VIBROLAB_LONG_TESTS") == "1"
 
 def _marks(k):
     if k in SUCCEED and not LONG:
-        return pytest.param(k, marks=pytest.mark.skip(reason="a 200,000-dof build (~7 s): VIBROLAB_LONG_TESTS=1"))
+        return pytest.param(k, marks=pytest.mark.skip(reason="a 100,000-dof build (~7 s): VIBROLAB_LONG_TESTS=1"))
     if k not in OWNED:
         return k
     if not LONG:  # each runs into the 60 s cap today: only in the long profile

@@ -187,9 +187,12 @@ def torsional_disc(disc_mass, disc_radius, shaft_diameter, shaft_length, shear_m
 
 
 # ------------------------------------------------------------------------------ chain
-#: Largest chain the factory builds (assembly is linear: 2 million dofs build in a few
-#: seconds and ~1 GB; beyond that memory, not speed, is the limit).
-MAX_CHAIN_MASSES = 2_000_000
+#: Largest chain the factory builds.  Assembly is linear but goes through the model spec, one
+#: Python record per mass and spring (~4 KB and ~65 µs of CPU per mass, measured on the shared
+#: 2-core machine): 100,000 masses build in ~6.6 s of CPU within 430 MB peak RSS; 200,000 took
+#: 13 s and 810 MB, and the old limit of 2 million would need ~8 GB and over 2 minutes
+#: (docs/model_files.md, "Size").
+MAX_CHAIN_MASSES = 100_000
 #: Above this many dofs a warning says what a dense analysis path would cost.
 DENSE_WARN_DOFS = 10_000
 
@@ -237,7 +240,8 @@ def chain(n, mass, stiffness, damping, fixed_both_ends):
 
     where = "library model 'chain'"
     n = require_int(n, "n", minimum=1, where=where)
-    require_size(n, "n", MAX_CHAIN_MASSES, what="masses", where=where)
+    require_size(n, "n", MAX_CHAIN_MASSES, what="masses", where=where,
+                 cost=f"{MAX_CHAIN_MASSES:,} masses take ~7 s and ~0.5 GB to build; the cost grows linearly with n")
     warn_dense_cost(n, where)
     labels = [f"m{i}" for i in range(1, n + 1)]
     dofs = {lab: {"mass": mass} for lab in labels}
