@@ -7,6 +7,8 @@ damping) with one extra non-proportional dashpot from the tip to ground, 2,000 f
 one input column (a force on the tip), every dof as output (the whole FRF column).
 Case B (a dense model): 300 dofs, full random SPD M, K and non-proportional C; vibrolab's
 dense path must not be slower than a numpy loop.
+Case C (round 5): a 3-dof chain, 3 × 3 FRFs at 100,000 frequencies — the per-frequency loop
+against the batched small dense solve, and json.dumps(indent=2) against the CLI's writer.
 
 Solvers are timed round-robin (one call each per round) so that they share the background
 load of a shared machine.  Slow peers are timed on an evenly spread subset of the frequencies and scaled to the full
@@ -239,6 +241,48 @@ def case_dense():
     ]
 
 
+def case_small_many():
+    """C. The `vibrolab frf --points N --json` case of round 5: a 3-dof chain, 3 × 3 FRFs at many
+    frequencies.  Before: a Python loop of zgesv per frequency and the pure-Python indenting JSON
+    encoder; after: one batched solve per chunk and the C encoder per numeric list."""
+    import json
+
+    from vibrolab.analysis import _frf_paths as paths
+    from vibrolab.cli._common import dumps_indented, jsonable
+    from vibrolab.model.loading import load_model
+
+    n_f = 20_000 if QUICK else 100_000
+    s = load_model("chain", n=3)
+    f = np.geomspace(0.2, 30.0, n_f)
+    kw = {"inputs": list(s.dofs), "outputs": list(s.dofs)}
+    batched = paths.BATCHED_MAX_DOFS
+
+    def loop():
+        paths.BATCHED_MAX_DOFS = 0  # the per-frequency zgesv loop (the path before round 5)
+        try:
+            return frequency_response(s, f, **kw)
+        finally:
+            paths.BATCHED_MAX_DOFS = batched
+
+    t = round_robin({"loop": loop, "batched": lambda: frequency_response(s, f, **kw)}, 1 if QUICK else 3)
+    d = jsonable(t["batched"][3].to_dict())
+    j = round_robin({"dumps": lambda: json.dumps(d, indent=2, allow_nan=False), "fast": lambda: dumps_indented(d)},
+                    1 if QUICK else 2)
+    assert j["dumps"][3] == j["fast"][3]
+    err = float(np.max(np.abs(t["batched"][3].values - t["loop"][3].values) / np.abs(t["loop"][3].values)))
+    base, jbase = t["loop"][0], j["dumps"][0]
+    return [
+        f"### C. 3-dof chain, 3 × 3 FRFs at {n_f:,} frequencies (`frf --points {n_f} --json`)",
+        "",
+        "| step | median [s] | min–max [s] | speed-up | max rel. difference | note |",
+        "|---|---|---|---|---|---|",
+        row("solve: zgesv per frequency (before)", *t["loop"][:3], "path: direct", base, "reference"),
+        row("solve: batched gesv per chunk (after)", *t["batched"][:3], "path: direct", base, f"{err:.1e}"),
+        row("JSON text: json.dumps(indent=2) (before)", *j["dumps"][:3], f"{len(j['dumps'][3]) / 1e6:.0f} MB", jbase),
+        row("JSON text: dumps_indented (after)", *j["fast"][:3], "byte-identical", jbase, "0"),
+    ]
+
+
 def main():
     import numpy
     import scipy
@@ -250,6 +294,9 @@ def main():
         print(line, flush=True)
     print()
     for line in case_dense():
+        print(line, flush=True)
+    print()
+    for line in case_small_many():
         print(line, flush=True)
 
 

@@ -295,7 +295,9 @@ def test_every_path_agrees_on_the_library_models(name):
         s = vibrolab.load_model(name)
     f = np.geomspace(0.1, 60.0, 120)
     ins = list(s.bases) + list(s.dofs)
-    outs = list(s.dofs) + sorted({e.name for e in s.elements})
+    # an element named like a dof (tmd: 'absorber') resolves to the dof: listing it again would
+    # be the same output twice, which frequency_response refuses
+    outs = list(s.dofs) + sorted({e.name for e in s.elements} - set(s.dofs))
     ref = frequency_response(s, f, inputs=ins, outputs=outs, method="direct").values
     mask = away_from_antiresonances(ref)
     for method in ("auto", "modal-lowrank", "state-space", "banded-loop", "sparse"):

@@ -32,6 +32,8 @@ from ..exceptions import SolverError
 
 #: Target size of the per-chunk work arrays (bytes).
 CHUNK_BYTES = 64 * 2**20
+#: Up to this many dofs the dense path solves a chunk of frequencies in one batched call.
+BATCHED_MAX_DOFS = 16
 
 
 def _chunks(n_f: int, bytes_per_frequency: int):
@@ -68,6 +70,8 @@ def solve_dense(M, C, K, B0, B1, R, omega):
     M, C, K = (np.asarray(a.toarray() if hasattr(a, "toarray") else a, dtype=float) for a in (M, C, K))
     n = M.shape[0]
     n_in = B0.shape[1]
+    if n <= BATCHED_MAX_DOFS:
+        return _apply_outputs(R, _solve_dense_batched(M, C, K, B0, B1, omega))
     Mt, Ct, Kt = (np.ascontiguousarray(a.T) for a in (M, C, K))
     Zt = np.empty((n, n), dtype=complex)  # C-ordered Zᵀ = Fortran-ordered Z
     Zr, Zi = Zt.real, Zt.imag
@@ -85,6 +89,28 @@ def solve_dense(M, C, K, B0, B1, R, omega):
             _singular(omega, np.arange(len(omega)) == i)
         X[:, i, :] = x
     return _apply_outputs(R, X)
+
+
+def _solve_dense_batched(M, C, K, B0, B1, omega):
+    """X (n, n_f, n_in) for a small model: Z(ω) for a chunk of frequencies at once and one
+    batched LAPACK ``gesv`` call over the chunk (``numpy.linalg.solve``), instead of a Python
+    loop per frequency (7 µs each: a million frequencies took 7 s).  A singular chunk is
+    solved again one frequency at a time to name the first singular frequency."""
+    n, n_in = B0.shape
+    X = np.empty((n, len(omega), n_in), dtype=complex)
+    for sl in _chunks(len(omega), 16 * n * (n + 2 * n_in)):
+        w = omega[sl][:, None, None]
+        Z = K - w * w * M + 1j * w * C
+        rhs = B0 + 1j * w * B1
+        try:
+            X[:, sl, :] = np.linalg.solve(Z, rhs).transpose(1, 0, 2)
+        except np.linalg.LinAlgError:
+            for i in range(Z.shape[0]):
+                try:
+                    X[:, sl.start + i, :] = np.linalg.solve(Z[i], rhs[i])
+                except np.linalg.LinAlgError:
+                    _singular(omega, np.arange(len(omega)) == sl.start + i)
+    return X
 
 
 # ---------------------------------------------------------------------------- banded storage

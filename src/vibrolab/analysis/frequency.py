@@ -28,8 +28,8 @@ from .frequency_result import FrequencyResponse  # noqa: F401  (the result; impo
 
 QUANTITIES = {"receptance": 0, "mobility": 1, "accelerance": 2}
 METHODS = ("auto", "direct", "banded", "banded-loop", "sparse", "modal", "modal-lowrank", "state-space")
-#: Largest FRF result (complex values) built in memory.
-MAX_RESULT_BYTES = 4 * 2**30
+#: Largest FRF result (complex values: frequencies × outputs × inputs) built in memory.
+MAX_RESULT_VALUES = 2**24
 #: With at least this many frequencies a dense non-proportional model uses complex modes
 #: (one 2n×2n eigen-solution) instead of an LU per frequency, after a check against it.
 STATE_SPACE_MIN_FREQUENCIES = 50
@@ -42,12 +42,34 @@ MAX_MODAL_DOFS = 1500
 
 
 # ---------------------------------------------------------------------------- inputs/outputs
-def _names(value, default):
+def _names(value, default, name: str, where: str = "frequency response"):
+    """The names given for ``name`` (``inputs``/``outputs``) as a tuple; one name listed twice is
+    refused (it would be a second copy of the same row or column, as if it were another)."""
     if value is None:
         return tuple(default)
     if isinstance(value, str):
         return (value,)
-    return tuple(str(v) for v in value)
+    names = tuple(str(v) for v in value)
+    seen = set()
+    for v in names:
+        if v in seen:
+            raise ParameterError(f"{where}: {name} lists {v!r} twice; give each name once")
+        seen.add(v)
+    return names
+
+
+def require_result_size(system, f, inputs, outputs, where: str) -> int:
+    """Refuse, before solving, an FRF of more than :data:`MAX_RESULT_VALUES` complex values, or
+    more solved values per frequency (dofs × inputs) than that."""
+    from ..validation import require_size
+
+    cost = (f"{MAX_RESULT_VALUES * 16 / 2**30:g} GiB of complex values; pass fewer frequencies, inputs or outputs "
+            "- they default to every dof")
+    require_size(system.n_dof * len(inputs), f"dofs × inputs = {system.n_dof:,} × {len(inputs):,}", MAX_RESULT_VALUES,
+                 what="solved values per frequency", where=where, cost=cost)
+    return require_size(f.size * len(outputs) * len(inputs),
+                        f"frequency_hz × outputs × inputs = {f.size:,} × {len(outputs):,} × {len(inputs):,}",
+                        MAX_RESULT_VALUES, what="FRF values", where=where, cost=cost)
 
 
 def _resolve_inputs(system, inputs):
@@ -303,8 +325,10 @@ def frequency_response(system, frequency_hz, *, inputs=None, outputs=None, quant
     Raises
     ------
     ParameterError
-        An unknown ``quantity``/``method``, a method that does not suit the model, or
-        frequencies that are negative, non-finite or not 1-D.
+        An unknown ``quantity``/``method``, a method that does not suit the model,
+        frequencies that are negative, non-finite or not 1-D, or more than
+        :data:`MAX_RESULT_VALUES` FRF values (frequencies × outputs × inputs).
+        A name listed twice in ``inputs`` or in ``outputs``.
     ModelError
         An unknown input or output name.
 
@@ -332,16 +356,11 @@ def frequency_response(system, frequency_hz, *, inputs=None, outputs=None, quant
     if method not in METHODS:
         raise ParameterError(f"method must be one of {list(METHODS)}, got {method!r}")
     f = _frequencies(frequency_hz)
-    inputs = _names(inputs, system.dofs)
-    outputs = _names(outputs, system.dofs)
+    inputs = _names(inputs, system.dofs, "inputs")
+    outputs = _names(outputs, system.dofs, "outputs")
     if not inputs or not outputs:
         raise ParameterError("frequency response: at least one input and one output are needed")
-    size = 16.0 * len(inputs) * len(outputs) * f.size
-    if size > MAX_RESULT_BYTES or 8.0 * system.n_dof * len(inputs) > MAX_RESULT_BYTES:
-        raise ParameterError(
-            f"frequency response of {len(outputs)} outputs × {len(inputs)} inputs × {f.size} frequencies "
-            f"would need {size / 2**30:.1f} GiB; pass fewer inputs/outputs (they default to every dof)"
-        )
+    require_result_size(system, f, inputs, outputs, "frequency response")
     B0, B1, base_idx, in_units = _resolve_inputs(system, inputs)
     R, H, out_units = _resolve_outputs(system, outputs)
     omega = 2.0 * np.pi * f

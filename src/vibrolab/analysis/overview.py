@@ -170,7 +170,7 @@ def frf_channels(system, kind: str) -> tuple[list, list]:
         outs += [d for d in system.dofs if d not in outs][: max(0, 3 - len(outs))]
         names = {e.name for e in system.elements}
         for el in VEHICLE_ELEMENTS:
-            if el in names and len(outs) < 5:
+            if el in names and el not in outs and len(outs) < 5:  # an element named like a dof: once
                 outs.append(el)
         return [system.bases[0]], outs
     dof = meta.get("default_force_dof") or system.dofs[-1 if kind != "forced" else 0]

@@ -21,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..exceptions import ParameterError
-from .frequency import QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs, _response
+from .frequency import (QUANTITIES, FrequencyResponse, _frequencies, _names, _resolve_inputs, _resolve_outputs,
+                        _response, require_result_size)
 
 
 def truncated_frequency_response(system, frequency_hz, *, n_modes=None, inputs=None, outputs=None,
@@ -103,8 +104,9 @@ def truncated_frequency_response(system, frequency_hz, *, n_modes=None, inputs=N
 
     basis = resolve_basis(system, n_modes, basis, "truncated FRF")
     f = _frequencies(frequency_hz)
-    inputs = _names(inputs, system.dofs)
-    outputs = _names(outputs, system.dofs)
+    inputs = _names(inputs, system.dofs, "inputs", "truncated FRF")
+    outputs = _names(outputs, system.dofs, "outputs", "truncated FRF")
+    require_result_size(system, f, inputs, outputs, "truncated FRF")
     B0, B1, base_idx, in_units = _resolve_inputs(system, inputs)
     R, H, out_units = _resolve_outputs(system, outputs)
     w2, phi, diag = basis.omega2, basis.shapes, basis.damping

@@ -50,6 +50,8 @@ def jsonable(obj):
     if isinstance(obj, dict):
         return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
+        if all(type(v) is float for v in obj):  # a numeric column (an FRF, a spectrum): no recursion
+            return list(obj) if all(map(math.isfinite, obj)) else [v if math.isfinite(v) else None for v in obj]
         return [jsonable(v) for v in obj]
     if np is not None:
         if isinstance(obj, np.ndarray):
@@ -68,7 +70,27 @@ def jsonable(obj):
 
 def emit_json(obj) -> None:
     """Print one JSON object (strict JSON: NaN/inf become null)."""
-    click.echo(json.dumps(jsonable(obj), indent=2, allow_nan=False))
+    click.echo(dumps_indented(jsonable(obj)))
+
+
+_SCALARS = (float, int, type(None))
+
+
+def dumps_indented(obj, indent: str = "") -> str:
+    """``json.dumps(obj, indent=2, allow_nan=False)``, byte for byte, for the output of
+    :func:`jsonable`, but a list of plain numbers is encoded by the C encoder in one call and
+    then broken into lines (the indenting encoder is pure Python: 1.9 million FRF values took
+    5.5 s).  Numbers and null contain no ", ", so the split is exact."""
+    inner = indent + "  "
+    if isinstance(obj, dict) and obj:
+        items = (inner + json.dumps(str(k)) + ": " + dumps_indented(v, inner) for k, v in obj.items())
+        return "{\n" + ",\n".join(items) + "\n" + indent + "}"
+    if isinstance(obj, (list, tuple)) and obj:
+        if all(type(v) in _SCALARS for v in obj):
+            flat = json.dumps(list(obj), allow_nan=False)[1:-1].replace(", ", ",\n" + inner)
+            return "[\n" + inner + flat + "\n" + indent + "]"
+        return "[\n" + ",\n".join(inner + dumps_indented(v, inner) for v in obj) + "\n" + indent + "]"
+    return json.dumps(obj, allow_nan=False)
 
 
 def emit_table(rows, headers=None, *, file=None) -> None:

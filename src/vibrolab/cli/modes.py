@@ -17,6 +17,9 @@ SET_HELP = 'Override a parameter, e.g. --set body.mass="300 kg" (repeatable).'
 MAX_JSON_SHAPE_VALUES = 100_000
 #: With --shapes, at most this many values (~250 MB of JSON).
 MAX_SHAPES = 10_000_000
+#: FRF values (points × outputs × inputs) that ``frf --json`` prints: each is a magnitude and a
+#: phase; 2**21 values are ~110 MB of JSON printed in ~5 s (measured, shared 2-core machine).
+MAX_JSON_FRF_VALUES = 2**21
 
 
 def _load(model, set_items):
@@ -165,6 +168,12 @@ def frf(model, inputs, outputs, quantity, fmin, fmax, points, set_items, as_json
         twice = [name for i, name in enumerate(names) if name in names[:i]]
         if twice:  # a second copy of the same curve, as if it were another pair
             raise click.BadParameter(f"{twice[0]!r} given twice", param_hint=opt)
+    if as_json:  # the JSON, not the solve, is what costs: ~2.5 µs per value
+        from ..validation import require_size
+
+        require_size(points * len(outputs) * len(inputs), f"--points × outputs × inputs = {points:,} × "
+                     f"{len(outputs)} × {len(inputs)}", MAX_JSON_FRF_VALUES, what="FRF values in the JSON",
+                     cost="~110 MB of JSON, ~5 s to print; use fewer points, or --plot")
     system = _load(model, set_items)
     with collect_warnings():
         if fmin is None or fmax is None:
