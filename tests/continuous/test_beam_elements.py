@@ -267,7 +267,7 @@ def test_a_mesh_too_large_is_refused_before_allocating():
     f.add_node("a", (0, 0)), f.add_node("b", (1, 0))
     f.add_beam("s", "a", "b", section=SEC, youngs_modulus=E, density=RHO, n_elements=5_000_000)
     f.support("a", "clamped")
-    with pytest.raises(ModelError, match="matrix entries; the limit is"):
+    with pytest.raises(ModelError, match=r"asks for 180,000,000 matrix entries; the limit is 8,388,608 \(233,016 elements"):
         f.build()
 
 

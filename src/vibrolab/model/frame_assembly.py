@@ -26,6 +26,11 @@ from .frame_scatter import assemble_blocks, with_pattern
 from .system import System, adopting_matrices
 
 ROTATIONS = {"rx", "ry", "rz"}
+#: Largest mesh assembled, in element-matrix entries (elements × (2 × dofs per node)²).  Measured
+#: on the shared 2-core machine, CPU time and peak RSS of ``Frame.build``: at 2**23, a plane frame
+#: of 233,000 elements builds in 1.1 s within 571 MB (a space frame: 58,000 elements); the old
+#: 2**25 let a plane frame of 932,000 elements take 7.6 s and 2.0 GB, a space frame 1.5 GB.
+MAX_ELEMENT_ENTRIES = 2**23
 
 
 _COLUMNS = ("name", "start", "end", "n_elements", "theory", "mass", "section", "youngs_modulus", "density",
@@ -75,7 +80,9 @@ def assemble_frame(frame) -> System:
     nd = len(node_dofs)
     cols = _beam_columns(frame)
     require_size(sum(cols["n_elements"]) * (2 * nd) ** 2, "beam element matrix entries",
-                 limit=2**25, what="matrix entries", where=frame._ctx(frame.name or "frame"), error=ModelError)
+                 limit=MAX_ELEMENT_ENTRIES, what="matrix entries", where=frame._ctx(frame.name or "frame"),
+                 error=ModelError, cost=f"{MAX_ELEMENT_ENTRIES // (2 * nd) ** 2:,} elements of this frame, "
+                                       "at most ~0.6 GB to build")
     names, pos, a, c, beam = _mesh(frame, cols)
     held = _held(frame, names)
     suffixes = [f".{d}" for d in node_dofs]  # node_dofs is a property: read once, not per node
