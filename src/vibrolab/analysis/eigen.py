@@ -24,6 +24,10 @@ METHODS = ("auto", "dense", "tridiagonal", "sparse", "state-space")
 #: Largest mode-shape matrix (dofs × modes) solved for: 2**25 float64 = 256 MiB; every mode of
 #: a 5,792-dof model.  Larger models ask for their lowest modes (the sparse solver).
 MAX_MODE_SHAPE_VALUES = 2**25
+#: Largest dense (LAPACK) eigensolution, O(n³): measured on the shared 2-core machine, all modes
+#: of a dense 2,000-dof model take 3.3 s of CPU and 408 MB, 3,000 dofs 8.4 s and 785 MB, 5,792
+#: dofs (allowed by MAX_MODE_SHAPE_VALUES alone) 53 s and 2.7 GB.
+MAX_DENSE_EIGEN_DOFS = 3000
 
 
 # ---------------------------------------------------------------------------- structure helpers
@@ -284,6 +288,9 @@ def real_modes(system, n_modes=None, method="auto", *, return_peak=False):
             raise ParameterError(f"method='sparse' needs n_modes < n_dof - 1, got n_modes={n_modes}")
         w2, phi = _eig_sparse(M, K, n_modes)
     elif method in ("dense", "state-space"):
+        require_size(n, "a dense eigensolution", MAX_DENSE_EIGEN_DOFS, what="dofs", where=f"model {system.name!r}",
+                     cost=f"{MAX_DENSE_EIGEN_DOFS:,} dofs take ~8 s and ~0.8 GB; a sparse model asking for fewer "
+                          "than n/10 modes uses the sparse solver")
         w2, phi = _eig_dense(M, K, n_modes)
         method = "dense"
     else:
