@@ -1,6 +1,6 @@
 """Round 5: size limits that promised more than runs in seconds within 1 GB (measured numbers
 beside each constant): a dense eigensolution above MAX_DENSE_EIGEN_DOFS is refused before
-LAPACK runs (all modes of a dense 5,792-dof model took 53 s and 2.7 GB)."""
+LAPACK runs (a dense 20,000-dof model asking for a few modes needed ~16 GB)."""
 
 from __future__ import annotations
 
@@ -34,5 +34,5 @@ def test_the_dense_limit_does_not_touch_chains_or_few_sparse_modes():
     n = eigen.MAX_DENSE_EIGEN_DOFS + 1
     s = vl.load_model("chain", n=n)
     assert vl.modal_analysis(s, n_modes=5).n_modes == 5
-    w2, _, how = eigen.real_modes(s, None)
-    assert how == "tridiagonal" and len(w2) == n
+    w2, _, how = eigen.real_modes(s, 200)  # more than n/50 modes of a chain: eigh_tridiagonal
+    assert how == "tridiagonal" and len(w2) == 200

@@ -24,10 +24,12 @@ METHODS = ("auto", "dense", "tridiagonal", "sparse", "state-space")
 #: Largest mode-shape matrix (dofs × modes) solved for: 2**25 float64 = 256 MiB; every mode of
 #: a 5,792-dof model.  Larger models ask for their lowest modes (the sparse solver).
 MAX_MODE_SHAPE_VALUES = 2**25
-#: Largest dense (LAPACK) eigensolution, O(n³): measured on the shared 2-core machine, all modes
-#: of a dense 2,000-dof model take 3.3 s of CPU and 408 MB, 3,000 dofs 8.4 s and 785 MB, 5,792
-#: dofs (allowed by MAX_MODE_SHAPE_VALUES alone) 53 s and 2.7 GB.
-MAX_DENSE_EIGEN_DOFS = 3000
+#: Largest dense (LAPACK) eigensolution, O(n³) in time and 5 n² float64 in memory: measured on
+#: the shared 2-core machine, all modes of a dense 2,000-dof model take 3.3 s of CPU and 408 MB,
+#: 3,000 dofs 8.4 s and 785 MB, 5,792 dofs 53 s and 2.7 GB.  The cap sits at the old all-modes
+#: ceiling of MAX_MODE_SHAPE_VALUES: it stops a dense model asking for a few modes from running
+#: minutes (20,000 dofs: ~16 GB), not a minute-long solve somebody asked for.
+MAX_DENSE_EIGEN_DOFS = 6000
 
 
 # ---------------------------------------------------------------------------- structure helpers
@@ -289,7 +291,7 @@ def real_modes(system, n_modes=None, method="auto", *, return_peak=False):
         w2, phi = _eig_sparse(M, K, n_modes)
     elif method in ("dense", "state-space"):
         require_size(n, "a dense eigensolution", MAX_DENSE_EIGEN_DOFS, what="dofs", where=f"model {system.name!r}",
-                     cost=f"{MAX_DENSE_EIGEN_DOFS:,} dofs take ~8 s and ~0.8 GB; a sparse model asking for fewer "
+                     cost=f"{MAX_DENSE_EIGEN_DOFS:,} dofs take ~1 min and ~3 GB; a sparse model asking for fewer "
                           "than n/10 modes uses the sparse solver")
         w2, phi = _eig_dense(M, K, n_modes)
         method = "dense"
