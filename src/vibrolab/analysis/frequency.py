@@ -101,6 +101,17 @@ def _resolve_inputs(system, inputs):
     return B0, B1, base_idx, units
 
 
+#: An output name may say what it names, where a dof, a point and an element share one name (the
+#: ``tmd`` model's dof and strut are both "absorber"): ``dof:absorber``, ``element:absorber``.
+#: Unqualified, a dof wins over a point, a point over an element.
+OUTPUT_KINDS = ("dof", "point", "element")
+
+
+def _output_kind(name: str):
+    kind, sep, rest = name.partition(":")
+    return (kind, rest) if sep and kind in OUTPUT_KINDS else (None, name)
+
+
 def _resolve_outputs(system, outputs):
     """Output rows R (sparse CSR, n_out × n), feedthrough H (n_out × n_base), output units."""
     import scipy.sparse as sp
@@ -111,16 +122,17 @@ def _resolve_outputs(system, outputs):
     units = []
     element_names = {e.name for e in system.elements}
     dof_index = {d: i for i, d in enumerate(system.dofs)}
-    for o, name in enumerate(outputs):
-        if name in dof_index:
+    for o, given in enumerate(outputs):
+        kind, name = _output_kind(given)
+        if name in dof_index and kind in (None, "dof"):
             i = dof_index[name]
             rows.append(o), cols.append(i), vals.append(1.0)
             units.append("rad" if system.dof_kinds[i] == "rotation" else "m")
             continue
-        if name in system.points:
+        if name in system.points and kind in (None, "point"):
             vec = np.asarray(system.points[name], dtype=float)
             unit = "m"
-        elif name in element_names:
+        elif name in element_names and kind in (None, "element"):
             e = system.element(name)
             vec = np.asarray(e.dof_vector, dtype=float)
             if e.base_vector.size:
@@ -128,7 +140,7 @@ def _resolve_outputs(system, outputs):
             unit = "rad" if e.torsional else "m"
         else:
             raise ModelError(
-                f"frequency response: unknown output {name!r}; outputs are dofs {list(system.dofs)}, "
+                f"frequency response: unknown output {given!r}; outputs are dofs {list(system.dofs)}, "
                 f"points {sorted(system.points) or 'none'} or elements {sorted(element_names) or 'none'}"
             )
         nz = np.flatnonzero(vec)
@@ -310,6 +322,8 @@ def frequency_response(system, frequency_hz, *, inputs=None, outputs=None, quant
         Default: every dof.
     outputs : sequence of str, optional
         Dof labels, point names and element names (element deformation).  Default: every dof.
+        Where names are shared, ``"dof:NAME"``, ``"point:NAME"`` or ``"element:NAME"`` says
+        which is meant (unqualified: a dof, else a point, else an element).
     quantity : str, optional
         ``"receptance"`` (m/N), ``"mobility"`` (m/s/N) or ``"accelerance"`` (m/s²/N).
     method : str, optional
