@@ -149,7 +149,6 @@ def case_chain():
     sub = np.arange(0, n_f, 20 if not QUICK else 100)  # 100 (or 20) frequencies for slow peers
     scale = n_f / len(sub)
     ref = loop_numpy(M, C, K, b, omega[sub])
-    rows = []
     results = {}
 
     sub_c = sub[:: 25 if not QUICK else 5]  # python-control costs seconds per frequency here
