@@ -1,6 +1,7 @@
 """Held-out real recordings (issue 16): right / inconclusive / missed / wrong per split and class.
 
 Run:  OPENBLAS_NUM_THREADS=1 python benchmarks/bench_heldout.py /work/heldout [/work/heldout_extra ...] [--json out.json]
+      [--both-channels]  (CWRU records with DE:6205 and FE:6203 both given, ``diagnose_channels``)
       (or the folders in ``VIBROLAB_HELDOUT``, separated by ``:``)
 
 The data are not in the repository (a benchmark, not a CI test).  Each folder holds
@@ -196,19 +197,62 @@ def summary(rows) -> str:
     return "\n".join(lines)
 
 
+def both_channel_rows(folders):
+    """CWRU records diagnosed with both channels (``diagnose_channels``, DE:6205 and FE:6203).
+
+    Right: the true family named, and named only on the faulty end's bearing; a family named on
+    the other end's bearing is **wrong** (the rig's other bearing is healthy), as is any other family.
+    """
+    import scipy.io
+
+    from vibrolab.monitoring.multichannel import diagnose_channels
+    from vibrolab.signal.record import Signal
+
+    rows = []
+    for folder in folders:
+        for path in sorted(glob.glob(os.path.join(folder, "*__*.mat"))):
+            grp, label = os.path.basename(path)[:-4].split("__", 1)
+            if label.lower().startswith("normal"):
+                continue
+            d = scipy.io.loadmat(path)
+            de, fe = ([k for k in d if k.endswith(f"_{c}_time")] for c in ("DE", "FE"))
+            if not de or not fe:
+                continue
+            rpm = [float(np.ravel(v)[0]) for k, v in d.items() if k.endswith("RPM")]
+            speed = (rpm[0] if rpm else NOMINAL_RPM[_load(label) or 0]) / 60.0
+            fs = 48000.0 if grp.startswith("48k") else 12000.0
+            sig = Signal(np.vstack([np.ravel(d[de[0]]), np.ravel(d[fe[0]])]).astype(float), fs, ("DE", "FE"), ("g", "g"), path)
+            t0 = time.process_time()
+            m = diagnose_channels(sig, [("DE", "6205"), ("FE", "6203")], speed_hz=speed, units="g")
+            end = "FE" if "FE" in grp else "DE"
+            named = [(r.evidence["channel"], SHORT[r.fault]) for r in m.findings if r.fault in SHORT]
+            truth = cwru_truth(label)
+            if named:
+                res = "right" if {f for _, f in named} == {truth} and all(c == end for c, _ in named) else "wrong"
+            else:
+                res = "inconclusive" if m.verdict == "inconclusive" or m.candidates else "missed"
+            rows.append(dict(record=f"{grp}/{label}[DE+FE]", split=split_of(folder, label), truth=truth,
+                             said=",".join(f"{c}:{f}" for c, f in named) or m.verdict, named=[f for _, f in named],
+                             candidates=[], outcome=res, verdict=m.verdict, confidence=None, warnings=0,
+                             cpu_s=time.process_time() - t0, ntn_bearing=ntn_bearing(label)))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folders", nargs="*")
     ap.add_argument("--json", help="write the per-record rows here")
     ap.add_argument("--split", choices=("dev", "check", "all"), default="all", help="diagnose only this split")
     ap.add_argument("--method", default="auto")
+    ap.add_argument("--both-channels", action="store_true",
+                    help="CWRU records with both channels given (DE:6205, FE:6203) instead of the faulty end's alone")
     a = ap.parse_args(argv)
     folders = a.folders or [p for p in os.environ.get("VIBROLAB_HELDOUT", "").split(":") if p]
     if not folders:
         ap.error("give the folder(s) of held-out records, or set VIBROLAB_HELDOUT")
     warnings.simplefilter("ignore")
     rows = []
-    for case in cases(folders):
+    for case in ([] if a.both_channels else cases(folders)):
         if a.split != "all" and case[-1] != a.split:
             continue
         r = run_one(*case, method=a.method)
@@ -216,6 +260,11 @@ def main(argv=None):
         conf = "" if r["confidence"] is None else f"{r['confidence']:.2f}"
         print(f"{r['split']:5s} {r['record']:34s} {r['truth']:8s} {r['said']:13s} {r['outcome']:12s} {r['verdict']:12s} "
               f"{conf:5s} cand={','.join(r['candidates'])}", flush=True)
+    if a.both_channels:
+        for r in both_channel_rows(folders):
+            if a.split == "all" or r["split"] == a.split:
+                rows.append(r)
+                print(f"{r['split']:5s} {r['record']:34s} {r['truth']:8s} {r['said']:22s} {r['outcome']:12s}", flush=True)
     print(summary(rows))
     cpu = [r["cpu_s"] for r in rows]
     if cpu:

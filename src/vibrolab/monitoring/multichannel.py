@@ -12,7 +12,9 @@ own bearing (same speed, same options) and combines them:
 A bearing is diagnosed only from the channel it is paired with: a drive-end defect's lines are
 transmitted to the fan-end sensor too, but they are not 6203 lines, so they cannot be named as a
 fan-end fault — nor do they make the fan-end channel inconclusive as an unexplained envelope comb
-(each channel knows the other pairs' bearings: ``diagnose(other_bearings=...)``).
+(each channel knows the other pairs' bearings: ``diagnose(other_bearings=...)``).  A line of a
+named fault's pattern that falls in another bearing's band on the other sensor is not named
+there either (:mod:`monitoring.transmitted`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from dataclasses import dataclass, replace
 
 from ..exceptions import ParameterError
 from .diagnose import Diagnosis, diagnose
+from .transmitted import without_transmitted
 
 __all__ = ["MultiChannelDiagnosis", "diagnose_channels", "parse_channel_bearing"]
 
@@ -143,6 +146,7 @@ def diagnose_channels(signal, pairs, **options) -> MultiChannelDiagnosis:
             if row in rows:
                 raise ParameterError(f"diagnose_channels: channel {signal.channels[row]!r} given twice ({rows[row]!r} and {c!r})")
             rows[row] = c
-    return MultiChannelDiagnosis(tuple(
+    diagnoses = tuple(
         diagnose(signal, channel=c, bearing=b, other_bearings=tuple(o for j, (_, o) in enumerate(pairs) if j != i), **options)
-        for i, (c, b) in enumerate(pairs)), pairs)
+        for i, (c, b) in enumerate(pairs))
+    return MultiChannelDiagnosis(without_transmitted(diagnoses), pairs)
