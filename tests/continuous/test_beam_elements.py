@@ -4,7 +4,6 @@ published closed form, frames in any orientation, space frames, support motion, 
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -161,16 +160,14 @@ def test_support_motion_is_rigid_at_zero_frequency():
     assert np.allclose(q[uy], 1.0) and np.allclose(q[others], 0.0, atol=1e-12)
 
 
-def test_ten_thousand_elements_assemble_fast():
+def test_ten_thousand_elements_assemble_sparse():
+    # its speed is measured in benchmarks/bench_scale.py ("assembly"), not here
     f = Frame("long")
     f.add_node("a", (0, 0)), f.add_node("b", (100, 0))
     f.add_beam("s", "a", "b", section=SEC, youngs_modulus=E, density=RHO, n_elements=10_000)
     f.support("a", "pinned"), f.support("b", "roller")
-    t = time.process_time()
     s = f.build()
-    elapsed = time.process_time() - t
     assert s.is_sparse and s.stiffness_matrix.nnz < 40 * s.n_dof
-    assert elapsed < 1.0
 
 
 def test_element_matrices_are_public_and_symmetric():

@@ -306,3 +306,16 @@ def test_ingest_says_when_it_creates_a_point(tmp_path, run_cli):
     assert code == 0 and "new point" not in out  # created once; now it is one of the machine's points
     rep = h.ingest(tmp_path / "rec", machine="CWRU rig", point="FE", fs_hz=12000.0)
     assert rep.new_points == ["FE"] and "the machine's points before: DE, de" in rep.summary()
+
+
+def test_a_new_point_whose_files_all_fail_is_not_created(tmp_path):
+    import vibrolab
+
+    rec = tmp_path / "rec"
+    rec.mkdir()
+    (rec / "2026-01-05T08-00-00.csv").write_text("DE[g]\nnot a number\n")
+    h = vibrolab.History(f"sqlite:///{tmp_path / 'e.db'}", create=True)
+    h.add_machine(MACHINE)
+    rep = h.ingest(rec, machine="CWRU rig", point="typo", fs_hz=12000.0)
+    assert rep.errors and not rep.added and rep.new_points == []
+    assert "typo" not in [p["name"] for p in h.store.points()]

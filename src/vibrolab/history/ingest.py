@@ -27,7 +27,7 @@ class IngestReport:
     skipped: list[str] = field(default_factory=list)  # already stored
     errors: list[str] = field(default_factory=list)  # one line each
     points: set = field(default_factory=set)
-    new_points: list[str] = field(default_factory=list)  # created by this ingest (a typo shows here)
+    new_points: list[str] = field(default_factory=list)  # created by this ingest, with their first measurement
     machine_points: list[str] = field(default_factory=list)  # the machine's points before it
 
     def summary(self) -> str:
@@ -223,16 +223,13 @@ def ingest(store: Store, inputs, *, machine: str, point: str, manifest=None, uni
     report = IngestReport()
     specs = collect_files(inputs, manifest=manifest)
     jobs, pids = [], {}
-    known: dict[int, set] = {}
+    known: dict[str, set] = {}
     report.machine_points = [r["name"] for r in store.points() if r["machine"] == machine]
     for spec in specs:
         pname = spec.point or point
-        if pname not in pids:
-            if pname not in report.machine_points:
-                report.new_points.append(pname)
-            pids[pname] = store.ensure_point(machine, pname)
-            known[pids[pname]] = store.known_hashes(pids[pname])
-        pid = pids[pname]
+        if pname not in pids:  # a new point is created with its first measurement, not before
+            pids[pname] = store.ensure_point(machine, pname) if pname in report.machine_points else None
+            known[pname] = store.known_hashes(pids[pname]) if pids[pname] is not None else set()
         spec = replace(spec, units=spec.units or units, units_source=spec.units_source or ("given" if units else ""),
                        fs_hz=spec.fs_hz or fs_hz, speed_hz=spec.speed_hz or speed_hz,
                        load=spec.load if spec.load is not None else load)
@@ -241,14 +238,14 @@ def ingest(store: Store, inputs, *, machine: str, point: str, manifest=None, uni
         except OSError as exc:
             report.errors.append(f"{spec.path}: cannot read ({exc.strerror})")
             continue
-        if sha in known[pid]:
+        if sha in known[pname]:
             report.skipped.append(str(spec.path))
             continue
         if known_bad is not None and sha in known_bad:
             continue
-        known[pid].add(sha)
-        prow = store.point(machine, pname)
-        spec = replace(spec, extra={"sha256": sha, "point_id": pid})
+        known[pname].add(sha)
+        prow = store.point(machine, pname) if pids[pname] is not None else {}
+        spec = replace(spec, extra={"sha256": sha, "point": pname})
         jobs.append((spec, mdata, mrow["name"], prow.get("channel"), prow.get("units"), prow.get("envelope_band")))
     for spec, rec, err in _execute(jobs, workers, scheduler):
         if err is not None:
@@ -258,11 +255,15 @@ def ingest(store: Store, inputs, *, machine: str, point: str, manifest=None, uni
         else:
             rec["sha256"] = spec.extra["sha256"]
             raw = Path(spec.path).read_bytes() if copy else None
-            if store.add_measurement(spec.extra["point_id"], rec, raw=raw) is None:
+            pname = spec.extra["point"]
+            if pids[pname] is None:  # the first measurement of a point the machine did not have
+                pids[pname] = store.ensure_point(machine, pname)
+                report.new_points.append(pname)
+            if store.add_measurement(pids[pname], rec, raw=raw) is None:
                 report.skipped.append(str(spec.path))
             else:
                 report.added.append(str(spec.path))
-                report.points.add(spec.extra["point_id"])
+                report.points.add(pids[pname])
         if progress:
             progress(spec, err)
     if analyse and report.points:
