@@ -70,21 +70,25 @@ def split_of(folder: str, label: str) -> str:
     return "dev" if load in (0, 2) else "check"
 
 
-def _mat_cases(folder: str, path: str):
+def _mat_record(path: str):
+    """(group, label, variables, fs, shaft speed Hz) of a CWRU ``<group>__<label>.mat``."""
     import scipy.io
 
     grp, label = os.path.basename(path)[:-4].split("__", 1)
     d = scipy.io.loadmat(path)
     rpm = [float(np.ravel(v)[0]) for k, v in d.items() if k.endswith("RPM")]
-    load = _load(label)
     fs = 48000.0 if grp.startswith("48k") or label.lower().startswith("normal") else 12000.0
+    return grp, label, d, fs, (rpm[0] if rpm else NOMINAL_RPM[_load(label) or 0]) / 60.0
+
+
+def _mat_cases(folder: str, path: str):
+    grp, label, d, fs, speed = _mat_record(path)
     if grp.lower().startswith("normal") or label.lower().startswith("normal"):
         chans = [("DE", "6205"), ("FE", "6203")]
     elif "FE" in grp:
         chans = [("FE", "6203")]
     else:
         chans = [("DE", "6205")]
-    speed = (rpm[0] if rpm else NOMINAL_RPM[load or 0]) / 60.0
     for ch, brg in chans:
         key = [k for k in d if k.endswith(f"_{ch}_time")]
         if key:
@@ -203,24 +207,18 @@ def both_channel_rows(folders):
     Right: the true family named, and named only on the faulty end's bearing; a family named on
     the other end's bearing is **wrong** (the rig's other bearing is healthy), as is any other family.
     """
-    import scipy.io
-
     from vibrolab.monitoring.multichannel import diagnose_channels
     from vibrolab.signal.record import Signal
 
     rows = []
     for folder in folders:
         for path in sorted(glob.glob(os.path.join(folder, "*__*.mat"))):
-            grp, label = os.path.basename(path)[:-4].split("__", 1)
-            if label.lower().startswith("normal"):
+            if "__normal" in os.path.basename(path).lower():
                 continue
-            d = scipy.io.loadmat(path)
+            grp, label, d, fs, speed = _mat_record(path)
             de, fe = ([k for k in d if k.endswith(f"_{c}_time")] for c in ("DE", "FE"))
             if not de or not fe:
                 continue
-            rpm = [float(np.ravel(v)[0]) for k, v in d.items() if k.endswith("RPM")]
-            speed = (rpm[0] if rpm else NOMINAL_RPM[_load(label) or 0]) / 60.0
-            fs = 48000.0 if grp.startswith("48k") else 12000.0
             sig = Signal(np.vstack([np.ravel(d[de[0]]), np.ravel(d[fe[0]])]).astype(float), fs, ("DE", "FE"), ("g", "g"), path)
             t0 = time.process_time()
             m = diagnose_channels(sig, [("DE", "6205"), ("FE", "6203")], speed_hz=speed, units="g")

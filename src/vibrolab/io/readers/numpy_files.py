@@ -131,8 +131,6 @@ def _read_npz(p: Path, user_fs, variable, time_column) -> Signal:
         if user_fs is None and stored is None:
             raise SignalError(f"{where}: no 'fs' or 'time' array stored; give fs")
         fs_val = fs_given_or_stored(user_fs, stored, where, meta, stacklevel=3)
-        meta["file_columns"] = None
-        meta.pop("file_columns")
         return Signal(np.vstack([one_d[k] for k in keys]), fs_val, tuple(keys), ("unknown",) * len(keys), where, meta)
     if len(one_d) == len(arrays):
         raise SignalError(f"{where}: arrays have different lengths (mismatched lengths): "
